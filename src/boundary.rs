@@ -1,0 +1,158 @@
+//! Type II (mirror) virtual-particle walls: fixed walls, rollers and rigid loading platens
+//! (Liu & Liu 2003; PHYSICS.md A.16).
+//!
+//! A wall is an infinite line through `point` with unit normal `n` pointing **into the
+//! material**. For every real particle i within the support radius of the wall, each particle j
+//! of i's neighbourhood (and i itself) that also lies within the support radius contributes a
+//! ghost at the mirror position `x_g = x_j − 2((x_j − x_w)·n) n`, with
+//!
+//! - ρ_g = ρ_j, m_g = m_j, p_g = p_j, S_g = M S_j M with M = I − 2 n⊗n;
+//! - free slip (frictionless): `v_g = v_j − 2((v_j − v_w)·n) n`; no slip: `v_g = 2 v_w − v_j`.
+//!
+//! Ghosts contribute only to the sums of real particles and are never stored or integrated (a
+//! ghost of j within the support of i always comes from a j within the support of i, so the
+//! existing neighbour list suffices). The wall **reaction** is the force the material exerts on the
+//! wall, `−Σ_i m_i a_i^(ghost)` \[N per m of thickness\]; for a platen pressing a specimen, the
+//! axial stress is `|reaction · n| / width`.
+
+use crate::error::{Error, Result, non_negative};
+use crate::math::Vector;
+
+/// Tangential condition at a wall.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Slip {
+    /// Frictionless: the tangential velocity is free, the shear traction zero.
+    #[default]
+    Free,
+    /// No slip: the material sticks to the wall.
+    NoSlip,
+}
+
+/// A planar mirror wall, possibly moving at a prescribed velocity (a rigid platen).
+///
+/// ```
+/// use iksph::{Vector, boundary::{Slip, Wall}};
+/// // Top platen of a 0.1 m tall specimen, pressing down at 5 mm/s after a 1 ms ramp:
+/// let top = Wall::new(Vector::new(0.0, 0.1), Vector::new(0.0, -1.0), Slip::Free)
+///     .moving(Vector::new(0.0, -5e-3)).with_ramp(1e-3).unwrap();
+/// assert_eq!(top.velocity_at(0.5e-3), Vector::new(0.0, -2.5e-3));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wall {
+    point: Vector,
+    normal: Vector,
+    slip: Slip,
+    velocity: Vector,
+    ramp_time: f64,
+    displacement: Vector,
+    reaction: Vector,
+}
+
+impl Wall {
+    /// A fixed wall through `point` with a normal pointing into the material (normalised on
+    /// [`build`](crate::Builder::build); a zero or non-finite normal is refused there).
+    pub fn new(point: Vector, normal: Vector, slip: Slip) -> Self {
+        Self {
+            point,
+            normal,
+            slip,
+            velocity: Vector::ZERO,
+            ramp_time: 0.0,
+            displacement: Vector::ZERO,
+            reaction: Vector::ZERO,
+        }
+    }
+    /// The wall moves at `velocity` \[m/s\] (a rigid loading platen).
+    pub fn moving(mut self, velocity: Vector) -> Self {
+        self.velocity = velocity;
+        self
+    }
+    /// Ramp the velocity linearly from 0 over `ramp_time` \[s\] (avoids a loading shock).
+    pub fn with_ramp(mut self, ramp_time: f64) -> Result<Self> {
+        self.ramp_time = non_negative("ramp_time", ramp_time)?;
+        Ok(self)
+    }
+    /// Prescribed velocity at time t \[m/s\].
+    #[inline]
+    pub fn velocity_at(&self, t: f64) -> Vector {
+        if self.ramp_time > 0.0 && t < self.ramp_time {
+            self.velocity * (t / self.ramp_time)
+        } else {
+            self.velocity
+        }
+    }
+    /// Current point on the wall \[m\].
+    pub fn point(&self) -> Vector {
+        self.point
+    }
+    /// Unit normal into the material.
+    pub fn normal(&self) -> Vector {
+        self.normal
+    }
+    /// Total displacement since the start \[m\].
+    pub fn displacement(&self) -> Vector {
+        self.displacement
+    }
+    /// Force the material exerts on the wall at the last rate evaluation \[N/m\].
+    pub fn reaction(&self) -> Vector {
+        self.reaction
+    }
+    /// Tangential condition.
+    pub fn slip(&self) -> Slip {
+        self.slip
+    }
+
+    pub(crate) fn validate(&mut self, index: usize) -> Result<()> {
+        let len = self.normal.length();
+        if !(self.point.is_finite() && self.velocity.is_finite() && len.is_finite() && len > 0.0) {
+            return Err(Error::InvalidWall { wall: index });
+        }
+        self.normal /= len;
+        Ok(())
+    }
+
+    pub(crate) fn advance(&mut self, t: f64, dt: f64) {
+        let d = self.velocity_at(t + 0.5 * dt) * dt;
+        self.point += d;
+        self.displacement += d;
+    }
+
+    pub(crate) fn set_reaction(&mut self, r: Vector) {
+        self.reaction = r;
+    }
+
+    pub(crate) fn geometry(&self, t: f64) -> WallGeometry {
+        WallGeometry {
+            point: self.point,
+            normal: self.normal,
+            velocity: self.velocity_at(t),
+            no_slip: self.slip == Slip::NoSlip,
+        }
+    }
+}
+
+/// Snapshot of a wall at one rate evaluation (what the hot loop reads).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct WallGeometry {
+    pub point: Vector,
+    pub normal: Vector,
+    pub velocity: Vector,
+    pub no_slip: bool,
+}
+
+impl WallGeometry {
+    /// Signed distance of x from the wall, positive on the material side.
+    #[inline]
+    pub fn distance(&self, x: Vector) -> f64 {
+        (x - self.point).dot(self.normal)
+    }
+    /// Ghost velocity of a particle with velocity v.
+    #[inline]
+    pub fn ghost_velocity(&self, v: Vector) -> Vector {
+        if self.no_slip {
+            self.velocity * 2.0 - v
+        } else {
+            v - self.normal * (2.0 * (v - self.velocity).dot(self.normal))
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Typed errors. Every variant names the offending field or quantity and carries its value, so a
+//! caller (or the CLI) can say exactly what was wrong without parsing a message.
+
+/// Errors returned by set-up (builders, constructors) and by the per-step numerical-health check.
+///
+/// After [`Builder::build`](crate::Builder::build) has succeeded, the only errors `step()` can
+/// return are the health-check variants [`Error::NonFinite`] and [`Error::ParticleEscaped`]
+/// (the particle state at the start of the failing step is lost, everything written before is
+/// unaffected).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A scalar parameter is outside its admissible range (or NaN).
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Name of the parameter as it appears in the API (e.g. `poisson_ratio`).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Which range it must lie in.
+        reason: &'static str,
+    },
+    /// A vector-valued input (position, velocity, stress component …) is not finite.
+    #[error("non-finite input `{name}` at index {index}")]
+    NonFiniteInput {
+        /// Name of the input field.
+        name: &'static str,
+        /// Particle or item index.
+        index: usize,
+    },
+    /// The specimen holds no particles.
+    #[error("the specimen holds no particles")]
+    EmptySpecimen,
+    /// No material was given, or a particle refers to a material that does not exist.
+    #[error("particle {particle} uses material {material}, but only {count} material(s) are defined")]
+    UnknownMaterial {
+        /// Particle index.
+        particle: usize,
+        /// The material id it refers to.
+        material: u16,
+        /// Number of materials given to the builder.
+        count: usize,
+    },
+    /// A fixed time step is above the stability (CFL) limit of the initial state.
+    #[error("time step {dt} s exceeds the stability limit {limit} s (Courant number {courant} > {max_courant})")]
+    TimeStepTooLarge {
+        /// Requested time step [s].
+        dt: f64,
+        /// Largest stable time step for the initial state [s].
+        limit: f64,
+        /// Courant number of the requested step.
+        courant: f64,
+        /// Largest accepted Courant number.
+        max_courant: f64,
+    },
+    /// A wall is given a zero or non-finite normal.
+    #[error("wall {wall}: normal must be a finite non-zero vector")]
+    InvalidWall {
+        /// Index of the wall in the list given to the builder.
+        wall: usize,
+    },
+    /// Numerical-health check: a quantity became non-finite during a step.
+    #[error("non-finite {quantity} at particle {particle} in step {step}")]
+    NonFinite {
+        /// Which field (`position`, `velocity`, `density`, `deviatoric_stress`, `energy`).
+        quantity: &'static str,
+        /// First particle (lowest index) where it happened.
+        particle: usize,
+        /// Step number (0-based) in which it happened.
+        step: u64,
+    },
+    /// Numerical-health check: a particle left the simulation domain (a runaway particle).
+    #[error("particle {particle} left the domain at ({x}, {y}) m in step {step}")]
+    ParticleEscaped {
+        /// First particle (lowest index) outside the domain.
+        particle: usize,
+        /// Its x coordinate [m].
+        x: f64,
+        /// Its y coordinate [m].
+        y: f64,
+        /// Step number (0-based).
+        step: u64,
+    },
+}
+
+/// `Result` with the crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Check that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite and > 0",
+        })
+    }
+}
+
+/// Check that `value` is finite and ≥ 0.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite and >= 0",
+        })
+    }
+}
+
+/// Check that `value` is finite and lies in the closed range `[lo, hi]`.
+pub(crate) fn in_range(
+    name: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    reason: &'static str,
+) -> Result<f64> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    }
+}

@@ -1,0 +1,172 @@
+//! Set-up helpers: lattice fills of rectangles, discs and rings, initial velocity and stress.
+//!
+//! Particles sit at the centres of a square lattice of spacing Δx, so a rectangle of width W is
+//! filled by `round(W/Δx)` columns whose outer faces lie exactly on the rectangle's edges. Each
+//! particle represents a volume Δx² (per metre of thickness) and gets mass `ρ Δx²` at build time.
+
+use crate::error::{Error, Result, positive};
+use crate::math::{Stress, Vector};
+
+/// A set of particles before the simulation is built: positions on a lattice of spacing `dx`,
+/// their material ids, initial velocities and initial total stresses (tension-positive).
+///
+/// ```
+/// use iksph::{Specimen, Vector};
+/// let s = Specimen::rectangle(Vector::ZERO, Vector::new(0.05, 0.1), 1.25e-3).unwrap();
+/// assert_eq!(s.len(), 40 * 80);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Specimen {
+    pub(crate) position: Vec<Vector>,
+    pub(crate) velocity: Vec<Vector>,
+    pub(crate) stress: Vec<Stress>,
+    pub(crate) material: Vec<u16>,
+    pub(crate) dx: f64,
+}
+
+impl Specimen {
+    /// Arbitrary particle positions with nominal spacing `dx` \[m\] (each of volume dx²).
+    pub fn from_positions(positions: Vec<Vector>, dx: f64) -> Result<Self> {
+        positive("dx", dx)?;
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(Error::NonFiniteInput {
+                name: "position",
+                index: i,
+            });
+        }
+        let n = positions.len();
+        Ok(Self {
+            position: positions,
+            velocity: vec![Vector::ZERO; n],
+            stress: vec![Stress::ZERO; n],
+            material: vec![0; n],
+            dx,
+        })
+    }
+
+    /// Rectangle with lower-left corner `min` and size `size` \[m\], filled at spacing `dx`.
+    pub fn rectangle(min: Vector, size: Vector, dx: f64) -> Result<Self> {
+        positive("dx", dx)?;
+        positive("width", size.x)?;
+        positive("height", size.y)?;
+        let nx = (size.x / dx).round().max(1.0) as usize;
+        let ny = (size.y / dx).round().max(1.0) as usize;
+        let mut pos = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                pos.push(min + Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx));
+            }
+        }
+        Self::from_positions(pos, dx)
+    }
+
+    /// Disc of `radius` about `centre` \[m\]: the lattice points (of a lattice centred on the
+    /// disc) with `|x − centre| < radius`.
+    pub fn disc(centre: Vector, radius: f64, dx: f64) -> Result<Self> {
+        Self::ring(centre, 0.0, radius, dx)
+    }
+
+    /// Ring `inner ≤ |x − centre| < outer` \[m\] on a lattice centred on `centre`.
+    pub fn ring(centre: Vector, inner: f64, outer: f64, dx: f64) -> Result<Self> {
+        positive("dx", dx)?;
+        positive("outer_radius", outer)?;
+        crate::error::in_range("inner_radius", inner, 0.0, outer, "must be in [0, outer_radius]")?;
+        let k = (outer / dx).ceil() as i64 + 1;
+        let mut pos = Vec::new();
+        for j in -k..=k {
+            for i in -k..=k {
+                let x = Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                let r = x.length();
+                if r < outer && r >= inner {
+                    pos.push(centre + x);
+                }
+            }
+        }
+        Self::from_positions(pos, dx)
+    }
+
+    /// Concatenate two specimens of the same spacing (e.g. two bodies, or two materials).
+    pub fn merge(mut self, other: Specimen) -> Result<Self> {
+        if (other.dx - self.dx).abs() > 1e-12 * self.dx {
+            return Err(Error::InvalidParameter {
+                name: "dx",
+                value: other.dx,
+                reason: "merged specimens must share the particle spacing",
+            });
+        }
+        self.position.extend(other.position);
+        self.velocity.extend(other.velocity);
+        self.stress.extend(other.stress);
+        self.material.extend(other.material);
+        Ok(self)
+    }
+
+    /// Keep only the particles for which `keep(x)` is true; returns the number removed.
+    pub fn retain(&mut self, keep: impl Fn(Vector) -> bool) -> usize {
+        let before = self.len();
+        let mut k = 0;
+        for i in 0..before {
+            if keep(self.position[i]) {
+                self.position.swap(k, i);
+                self.velocity.swap(k, i);
+                self.stress.swap(k, i);
+                self.material.swap(k, i);
+                k += 1;
+            }
+        }
+        self.position.truncate(k);
+        self.velocity.truncate(k);
+        self.stress.truncate(k);
+        self.material.truncate(k);
+        before - k
+    }
+
+    /// Initial velocity field `v(x)` \[m/s\].
+    pub fn with_velocity(mut self, v: impl Fn(Vector) -> Vector) -> Self {
+        for (vel, &x) in self.velocity.iter_mut().zip(&self.position) {
+            *vel = v(x);
+        }
+        self
+    }
+
+    /// Initial **total** stress field σ(x), tension-positive \[Pa\]. At build time it is split into
+    /// the deviatoric stress S = dev σ and a density ρ with `p(ρ) = −tr σ/3` from the material's
+    /// equation of state.
+    pub fn with_stress(mut self, s: impl Fn(Vector) -> Stress) -> Self {
+        for (st, &x) in self.stress.iter_mut().zip(&self.position) {
+            *st = s(x);
+        }
+        self
+    }
+
+    /// Assign material `id` to every particle.
+    pub fn with_material(mut self, id: u16) -> Self {
+        self.material.iter_mut().for_each(|m| *m = id);
+        self
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    /// `true` if there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+    /// Particle positions \[m\].
+    pub fn positions(&self) -> &[Vector] {
+        &self.position
+    }
+    /// Lattice spacing Δx \[m\].
+    pub fn dx(&self) -> f64 {
+        self.dx
+    }
+    /// Axis-aligned bounding box of the particle *volumes* (centres ± Δx/2).
+    pub fn bounds(&self) -> (Vector, Vector) {
+        let (lo, hi) = self.position.iter().fold(
+            (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        (lo - Vector::splat(0.5 * self.dx), hi + Vector::splat(0.5 * self.dx))
+    }
+}

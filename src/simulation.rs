@@ -1,0 +1,1352 @@
+//! The solver: [`Simulation`], its type-changing [`Builder`], and the step.
+//!
+//! Pass order of one step (leapfrog of PHYSICS.md A.14; see `docs/architecture.md`):
+//!
+//! 1. time step (fixed, or Courant-limited from the signal speeds);
+//! 2. neighbour list at x^n, kernel gradients per slot (and W per slot when an effect needs it);
+//! 3. **particle pass**: EOS → p_i, signal speed c_i; P_i = σ_i/ρ_i² with σ = −pI + S; effect
+//!    `prepare`;
+//! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts), XSPH,
+//!    wall reactions; effect `finish` (gravity, Type I boundaries);
+//! 5. kick `v^{n+1/2} = v^{n−1/2} + ½(dt_{n−1} + dt_n) a^n`; velocity constraints;
+//! 6. **energy pass** (only with the energy equation);
+//! 7. **gradient pass** with v^{n+1/2}: kernel correction B_i (optional), velocity gradient L_i,
+//!    continuity dρ_i/dt;
+//! 8. drift: ρ to t_{n+1}, S by the objective Jaumann update; `x^{n+1} = x^n + dt (v^{n+1/2} + XSPH)`; walls move;
+//! 9. failure pass (if the criterion is active): irreversible mode change;
+//! 10. numerical-health check.
+//!
+//! This is the staggered (Störmer–Verlet) leapfrog: velocities live at half steps, positions,
+//! densities and stresses at whole steps. PHYSICS.md A.14 describes the Liu & Liu variant, which
+//! advances v and S together with a half-step predictor; for the undamped elastic wave system that
+//! variant is an Adams–Bashforth-2-like scheme and amplifies oscillations (measured: total energy
+//! ×17 in 2000 steps of a vibrating block), so it is not used (docs/architecture.md).
+//!
+//! Every pass is a rayon gather over particle rows: a task writes only its own rows, so the
+//! result is bitwise independent of the thread count.
+
+use crate::boundary::{Wall, WallGeometry};
+use crate::effects::{Effect, PairAcc, PairCtx, ParticleCtx};
+use crate::eos::{EquationOfState, MieGruneisen};
+use crate::error::{Error, Result, in_range};
+use crate::failure::{FailureCriterion, FailureInput, FailureMode, MohrCoulomb, NoFailure};
+use crate::kernel::{CubicSpline, Kernel};
+use crate::mask::{KernelMask, NoMask, PairMask, PairState};
+use crate::material::Material;
+use crate::math::{Matrix, Stress, Vector, outer};
+use crate::neighbour::{CellList, NeighbourList, NeighbourSearch, for_each_row_mut};
+use crate::physics::jaumann_update;
+use crate::setup::Specimen;
+use rayon::iter::Either;
+use rayon::prelude::*;
+
+/// Largest accepted Courant number `dt · max_i (c_i + |v_i|)/h` of a fixed time step.
+pub const MAX_COURANT: f64 = 0.5;
+/// Rows per parallel task.
+const CHUNK: usize = 256;
+/// Below this many particles every pass runs on the calling worker thread.
+pub(crate) const SERIAL_BELOW: usize = 4096;
+
+/// How the time step is chosen.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum TimeStep {
+    /// A fixed step \[s\]; refused at build if its Courant number exceeds [`MAX_COURANT`].
+    Fixed(f64),
+    /// Adaptive `dt = C · min_i h/(c_i + |v_i|)` each step (PHYSICS.md A.12), `0 < C ≤ MAX_COURANT`.
+    Courant(f64),
+}
+
+impl Default for TimeStep {
+    fn default() -> Self {
+        TimeStep::Courant(0.3)
+    }
+}
+
+/// Builder of a [`Simulation`]. Each plug-in setter changes one type parameter; all validation
+/// happens in [`Builder::build`].
+#[must_use]
+pub struct Builder<K, E, F, N, M, X> {
+    specimen: Specimen,
+    kernel: K,
+    search: N,
+    mask: M,
+    effects: X,
+    materials: Vec<Material<E, F>>,
+    h_over_dx: f64,
+    time_step: TimeStep,
+    walls: Vec<Wall>,
+    correction: bool,
+    domain: Option<(Vector, Vector)>,
+}
+
+/// The IKSPH solver: a 2-D plane-strain updated-Lagrangian SPH simulation of elastic–brittle
+/// solids, generic over the kernel `K`, the equation of state `E`, the failure criterion `F`,
+/// the neighbour search `N`, the kernel mask `M` and the effects tuple `X`.
+///
+/// The defaults name the paper's method: cubic spline, Mie–Grüneisen, Mohr–Coulomb, cell list,
+/// the momentum-conserving pair mask, no optional effects. Build one with
+/// [`Simulation::builder`]:
+///
+/// ```
+/// use iksph::prelude::*;
+/// let rock = Elastic::new(2600.0, 17e9, 0.14)?;
+/// let specimen = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.02), 1e-3)?;
+/// let mut sim = Simulation::builder(specimen)
+///     .material(Material::elastic(rock))
+///     .effects((ArtificialViscosity::new(0.5, 0.5)?,))
+///     .build()?;
+/// sim.run_steps(10)?;
+/// assert_eq!(sim.steps(), 10);
+/// # Ok::<(), iksph::Error>(())
+/// ```
+pub struct Simulation<
+    K = CubicSpline,
+    E = MieGruneisen,
+    F = MohrCoulomb,
+    N = CellList,
+    M = PairMask,
+    X = (),
+> where
+    F: FailureCriterion,
+    X: Effect,
+{
+    kernel: K,
+    search: N,
+    mask: M,
+    effects: X,
+    materials: Vec<Material<E, F>>,
+    walls: Vec<Wall>,
+    h: f64,
+    dx: f64,
+    support: f64,
+    w_ref: f64,
+    time_step: TimeStep,
+    correction: bool,
+    domain: (Vector, Vector),
+    time: f64,
+    step: u64,
+    last_dt: f64,
+    st: State,
+    fr: Fracture<F::History>,
+    de: Derived<X::Scratch>,
+    ra: Rates,
+    /// v^{n-1/2} during the energy pass (empty unless `ENERGY`).
+    v_old: Vec<Vector>,
+    nl: NeighbourList,
+    grad: Vec<Vector>,
+    wslot: Vec<f64>,
+    geometry: Vec<WallGeometry>,
+}
+
+/// Integrated per-particle state (SoA).
+#[derive(Clone, Debug, Default)]
+struct State {
+    position: Vec<Vector>,
+    velocity: Vec<Vector>,
+    density: Vec<f64>,
+    stress: Vec<Stress>,
+    /// Empty unless an effect sets `ENERGY`.
+    energy: Vec<f64>,
+}
+
+/// Failure state; all empty unless the criterion or the mask is active.
+#[derive(Clone, Debug, Default)]
+struct Fracture<H> {
+    mode: Vec<FailureMode>,
+    time: Vec<f64>,
+    history: Vec<H>,
+}
+
+/// Quantities derived from the state at each rate evaluation.
+#[derive(Clone, Debug, Default)]
+struct Derived<S> {
+    mass: Vec<f64>,
+    material: Vec<u16>,
+    initial_position: Vec<Vector>,
+    pressure: Vec<f64>,
+    signal_speed: Vec<f64>,
+    velocity_gradient: Vec<Matrix>,
+    /// P_i = σ_i / ρ_i² (in-plane).
+    pmat: Vec<Matrix>,
+    /// Empty unless an effect sets `PREPARE`.
+    scratch: Vec<S>,
+}
+
+/// Time derivatives.
+#[derive(Clone, Debug, Default)]
+struct Rates {
+    density: Vec<f64>,
+    acceleration: Vec<Vector>,
+    /// Empty unless `XSPH`.
+    xsph: Vec<Vector>,
+    /// Force on particle i from the ghosts of each wall, `n × walls` (empty without walls).
+    wall_force: Vec<Vector>,
+}
+
+impl Simulation {
+    /// Start building a simulation of `specimen`. The builder starts with the cubic spline,
+    /// Mie–Grüneisen (type only: give a [`Material`]), no failure, the cell list, no mask and
+    /// no effects.
+    pub fn builder(specimen: Specimen) -> Builder<CubicSpline, MieGruneisen, NoFailure, CellList, NoMask, ()> {
+        Builder {
+            specimen,
+            kernel: CubicSpline,
+            search: CellList::default(),
+            mask: NoMask,
+            effects: (),
+            materials: Vec::new(),
+            h_over_dx: 1.2,
+            time_step: TimeStep::default(),
+            walls: Vec::new(),
+            correction: false,
+            domain: None,
+        }
+    }
+}
+
+impl<K, E, F, N, M, X> Builder<K, E, F, N, M, X>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: FailureCriterion,
+    N: NeighbourSearch,
+    M: KernelMask,
+    X: Effect,
+{
+    /// Use another smoothing kernel.
+    pub fn kernel<K2: Kernel>(self, kernel: K2) -> Builder<K2, E, F, N, M, X> {
+        Builder {
+            kernel,
+            specimen: self.specimen,
+            search: self.search,
+            mask: self.mask,
+            effects: self.effects,
+            materials: self.materials,
+            h_over_dx: self.h_over_dx,
+            time_step: self.time_step,
+            walls: self.walls,
+            correction: self.correction,
+            domain: self.domain,
+        }
+    }
+    /// Use another neighbour search.
+    pub fn search<N2: NeighbourSearch>(self, search: N2) -> Builder<K, E, F, N2, M, X> {
+        Builder {
+            search,
+            specimen: self.specimen,
+            kernel: self.kernel,
+            mask: self.mask,
+            effects: self.effects,
+            materials: self.materials,
+            h_over_dx: self.h_over_dx,
+            time_step: self.time_step,
+            walls: self.walls,
+            correction: self.correction,
+            domain: self.domain,
+        }
+    }
+    /// Use another kernel mask (fracture coupling).
+    pub fn mask<M2: KernelMask>(self, mask: M2) -> Builder<K, E, F, N, M2, X> {
+        Builder {
+            mask,
+            specimen: self.specimen,
+            kernel: self.kernel,
+            search: self.search,
+            effects: self.effects,
+            materials: self.materials,
+            h_over_dx: self.h_over_dx,
+            time_step: self.time_step,
+            walls: self.walls,
+            correction: self.correction,
+            domain: self.domain,
+        }
+    }
+    /// Set the optional effects (a tuple, e.g. `(ArtificialViscosity::new(1.0, 1.0)?, Gravity::new(g)?)`).
+    pub fn effects<X2: Effect>(self, effects: X2) -> Builder<K, E, F, N, M, X2> {
+        Builder {
+            effects,
+            specimen: self.specimen,
+            kernel: self.kernel,
+            search: self.search,
+            mask: self.mask,
+            materials: self.materials,
+            h_over_dx: self.h_over_dx,
+            time_step: self.time_step,
+            walls: self.walls,
+            correction: self.correction,
+            domain: self.domain,
+        }
+    }
+    /// Use a single material (id 0) for every particle.
+    pub fn material<E2: EquationOfState, F2: FailureCriterion>(
+        self,
+        material: Material<E2, F2>,
+    ) -> Builder<K, E2, F2, N, M, X> {
+        self.materials(vec![material])
+    }
+    /// Materials indexed by the specimen's material ids.
+    pub fn materials<E2: EquationOfState, F2: FailureCriterion>(
+        self,
+        materials: Vec<Material<E2, F2>>,
+    ) -> Builder<K, E2, F2, N, M, X> {
+        Builder {
+            materials,
+            specimen: self.specimen,
+            kernel: self.kernel,
+            search: self.search,
+            mask: self.mask,
+            effects: self.effects,
+            h_over_dx: self.h_over_dx,
+            time_step: self.time_step,
+            walls: self.walls,
+            correction: self.correction,
+            domain: self.domain,
+        }
+    }
+    /// Smoothing length as a multiple of the particle spacing, `h = ratio · Δx`, in \[1, 2\]
+    /// (default 1.2).
+    pub fn smoothing_ratio(mut self, ratio: f64) -> Self {
+        self.h_over_dx = ratio;
+        self
+    }
+    /// Time-step rule (default `Courant(0.3)`).
+    pub fn time_step(mut self, time_step: TimeStep) -> Self {
+        self.time_step = time_step;
+        self
+    }
+    /// Add a mirror wall or platen.
+    pub fn wall(mut self, wall: Wall) -> Self {
+        self.walls.push(wall);
+        self
+    }
+    /// Kernel-gradient correction (Bonet & Lok 1999; PHYSICS.md A.13): linear velocity fields
+    /// get exact gradients, also at free surfaces. Off by default.
+    pub fn gradient_correction(mut self, on: bool) -> Self {
+        self.correction = on;
+        self
+    }
+    /// Domain outside which a particle counts as a runaway (default: the specimen's bounding box
+    /// enlarged by its own size on every side).
+    pub fn domain(mut self, min: Vector, max: Vector) -> Self {
+        self.domain = Some((min, max));
+        self
+    }
+
+    /// Validate everything and build the simulation. After this, `step()` can fail only through
+    /// the numerical-health check.
+    pub fn build(self) -> Result<Simulation<K, E, F, N, M, X>> {
+        let sp = self.specimen;
+        let n = sp.len();
+        if n == 0 {
+            return Err(Error::EmptySpecimen);
+        }
+        if self.materials.is_empty() {
+            return Err(Error::UnknownMaterial {
+                particle: 0,
+                material: sp.material[0],
+                count: 0,
+            });
+        }
+        if let Some(i) = sp.material.iter().position(|&m| m as usize >= self.materials.len()) {
+            return Err(Error::UnknownMaterial {
+                particle: i,
+                material: sp.material[i],
+                count: self.materials.len(),
+            });
+        }
+        if n > u32::MAX as usize / 64 {
+            return Err(Error::InvalidParameter {
+                name: "particle_count",
+                value: n as f64,
+                reason: "too many particles for u32 neighbour indices",
+            });
+        }
+        for (name, v) in [("velocity", &sp.velocity)] {
+            if let Some(i) = v.iter().position(|p| !p.is_finite()) {
+                return Err(Error::NonFiniteInput { name, index: i });
+            }
+        }
+        if let Some(i) = sp.stress.iter().position(|s| !s.is_finite()) {
+            return Err(Error::NonFiniteInput {
+                name: "initial_stress",
+                index: i,
+            });
+        }
+        in_range("smoothing_ratio", self.h_over_dx, 1.0, 2.0, "h/dx must be in [1, 2]")?;
+        let mut walls = self.walls;
+        for (k, w) in walls.iter_mut().enumerate() {
+            w.validate(k)?;
+        }
+        match self.time_step {
+            TimeStep::Fixed(dt) => {
+                crate::error::positive("time_step", dt)?;
+            }
+            TimeStep::Courant(c) => {
+                in_range("courant", c, f64::MIN_POSITIVE, MAX_COURANT, "must be in (0, 0.5]")?;
+            }
+        }
+        let dx = sp.dx;
+        let h = self.h_over_dx * dx;
+        let domain = match self.domain {
+            Some((lo, hi)) => {
+                if !(lo.is_finite() && hi.is_finite() && lo.x < hi.x && lo.y < hi.y) {
+                    return Err(Error::InvalidParameter {
+                        name: "domain",
+                        value: (hi - lo).min_element(),
+                        reason: "min must be finite and below max",
+                    });
+                }
+                (lo, hi)
+            }
+            None => {
+                let (lo, hi) = sp.bounds();
+                let size = (hi - lo).max_element().max(4.0 * h);
+                (lo - Vector::splat(size), hi + Vector::splat(size))
+            }
+        };
+        // Initial density from the initial pressure p0 = −tr σ0 / 3 (Newton on the EOS).
+        let materials = self.materials;
+        let mut density = Vec::with_capacity(n);
+        let mut stress = Vec::with_capacity(n);
+        for i in 0..n {
+            let mat = &materials[sp.material[i] as usize];
+            let s0 = sp.stress[i];
+            let p0 = -s0.mean();
+            let rho0 = mat.eos.reference_density();
+            let mut rho = rho0;
+            for _ in 0..50 {
+                let pt = mat.eos.evaluate(rho, 0.0);
+                let step = (pt.pressure - p0) / (pt.sound_speed * pt.sound_speed);
+                rho -= step;
+                if step.abs() <= 1e-15 * rho {
+                    break;
+                }
+            }
+            if !(rho.is_finite() && rho > 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: "initial_stress",
+                    value: p0,
+                    reason: "no positive density gives this initial pressure",
+                });
+            }
+            density.push(rho);
+            stress.push(s0.deviator());
+        }
+        let mass: Vec<f64> = density.iter().map(|&r| r * dx * dx).collect();
+        let active_fr = F::ACTIVE || M::ACTIVE;
+        let st = State {
+            position: sp.position.clone(),
+            velocity: sp.velocity,
+            density,
+            stress,
+            energy: if X::ENERGY { vec![0.0; n] } else { Vec::new() },
+        };
+        let fr = Fracture {
+            mode: if active_fr { vec![FailureMode::Intact; n] } else { Vec::new() },
+            time: if active_fr { vec![f64::NAN; n] } else { Vec::new() },
+            history: if F::ACTIVE { vec![F::History::default(); n] } else { Vec::new() },
+        };
+        let de = Derived {
+            mass,
+            material: sp.material,
+            initial_position: sp.position,
+            pressure: vec![0.0; n],
+            signal_speed: vec![0.0; n],
+            velocity_gradient: vec![Matrix::ZERO; n],
+            pmat: vec![Matrix::ZERO; n],
+            scratch: if X::PREPARE { vec![X::Scratch::default(); n] } else { Vec::new() },
+        };
+        let ra = Rates {
+            density: vec![0.0; n],
+            acceleration: vec![Vector::ZERO; n],
+            xsph: if X::XSPH { vec![Vector::ZERO; n] } else { Vec::new() },
+            wall_force: vec![Vector::ZERO; n * walls.len()],
+        };
+        let mut sim = Simulation {
+            kernel: self.kernel,
+            search: self.search,
+            mask: self.mask,
+            effects: self.effects,
+            materials,
+            walls,
+            h,
+            dx,
+            support: K::SUPPORT * h,
+            w_ref: self.kernel.w(dx, h),
+            time_step: self.time_step,
+            correction: self.correction,
+            domain,
+            time: 0.0,
+            step: 0,
+            last_dt: 0.0,
+            v_old: Vec::new(),
+            st,
+            fr,
+            de,
+            ra,
+            nl: NeighbourList::default(),
+            grad: Vec::new(),
+            wslot: Vec::new(),
+            geometry: Vec::new(),
+        };
+        sim.update_signal_speed();
+        if let TimeStep::Fixed(dt) = sim.time_step {
+            let limit = sim.stable_time_step();
+            let courant = dt / limit;
+            if courant > MAX_COURANT {
+                return Err(Error::TimeStepTooLarge {
+                    dt,
+                    limit: limit * MAX_COURANT,
+                    courant,
+                    max_courant: MAX_COURANT,
+                });
+            }
+        }
+        sim.check_health()?;
+        Ok(sim)
+    }
+}
+
+impl<K, E, F, N, M, X> Builder<K, E, F, N, M, X> {
+    /// Borrow the specimen (e.g. to place walls from its bounds).
+    pub fn specimen(&self) -> &Specimen {
+        &self.specimen
+    }
+}
+
+/// Empty-or-chunked mutable view for optional outputs: an empty array yields empty chunks.
+fn chunks<T: Send>(
+    v: &mut [T],
+    per_row: usize,
+    nchunks: usize,
+) -> impl IndexedParallelIterator<Item = &mut [T]> {
+    if v.is_empty() || per_row == 0 {
+        Either::Left((0..nchunks).into_par_iter().map(|_| <&mut [T]>::default()))
+    } else {
+        Either::Right(v.par_chunks_mut(CHUNK * per_row))
+    }
+}
+
+/// Call `f(wall, j, x_ig, r_ig)` for every mirror ghost (of j ∈ {i} ∪ N(i)) within the support
+/// of particle i.
+#[inline]
+fn for_each_ghost<G: FnMut(usize, usize, Vector, f64)>(
+    walls: &[WallGeometry],
+    x: &[Vector],
+    i: usize,
+    row: &[u32],
+    support: f64,
+    mut f: G,
+) {
+    let xi = x[i];
+    for (w, wall) in walls.iter().enumerate() {
+        let di = wall.distance(xi);
+        if di >= support {
+            continue;
+        }
+        for j in std::iter::once(i).chain(row.iter().map(|&j| j as usize)) {
+            let dj = wall.distance(x[j]);
+            if dj >= support {
+                continue;
+            }
+            let xg = x[j] - wall.normal * (2.0 * dj);
+            let x_ig = xi - xg;
+            let r2 = x_ig.length_squared();
+            if r2 < support * support {
+                f(w, j, x_ig, r2.sqrt());
+            }
+        }
+    }
+}
+
+impl<K, E, F, N, M, X> Simulation<K, E, F, N, M, X>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: FailureCriterion,
+    N: NeighbourSearch,
+    M: KernelMask,
+    X: Effect,
+{
+    /// Advance by one time step.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::ParticleEscaped`] from the numerical-health check; the
+    /// state is then the (invalid) state at the end of the failed step.
+    pub fn step(&mut self) -> Result<()> {
+        rayon::scope(|_| self.step_inner())
+    }
+
+    /// Advance `n` steps.
+    pub fn run_steps(&mut self, n: u64) -> Result<()> {
+        rayon::scope(|_| {
+            for _ in 0..n {
+                self.step_inner()?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Step until `time() >= t_end`.
+    pub fn run_until(&mut self, t_end: f64) -> Result<()> {
+        rayon::scope(|_| {
+            while self.time < t_end {
+                self.step_inner()?;
+            }
+            Ok(())
+        })
+    }
+
+    fn step_inner(&mut self) -> Result<()> {
+        let dt = self.next_dt();
+        let t = self.time;
+        // Forces at t_n from x^n, ρ^n, S^n (velocities of the effects: v^{n-1/2}).
+        self.set_geometry(t);
+        self.search
+            .build(&self.st.position, self.support, &mut self.nl);
+        self.kernel_pass();
+        self.pass_particles(t);
+        self.pass_momentum(t);
+        self.update_reactions();
+        // Kick: v^{n+1/2} = v^{n-1/2} + ½(dt_{n-1} + dt_n) a^n (first step: ½ dt).
+        let kick = 0.5 * (self.last_dt + dt);
+        if X::ENERGY {
+            self.v_old.clone_from(&self.st.velocity);
+        }
+        self.kick(kick);
+        self.apply_constraints(t + 0.5 * dt);
+        if X::ENERGY {
+            self.pass_energy(kick);
+        }
+        // Rates of ρ and S from v^{n+1/2} on the x^n neighbourhood; drift.
+        self.set_geometry(t + 0.5 * dt);
+        self.pass_gradient();
+        self.drift(dt);
+        for w in &mut self.walls {
+            w.advance(t, dt);
+        }
+        self.time = t + dt;
+        self.last_dt = dt;
+        let step = self.step;
+        self.step += 1;
+        if F::ACTIVE {
+            self.failure_pass();
+        }
+        self.check_health().map_err(|e| match e {
+            Error::NonFinite {
+                quantity, particle, ..
+            } => Error::NonFinite {
+                quantity,
+                particle,
+                step,
+            },
+            Error::ParticleEscaped { particle, x, y, .. } => Error::ParticleEscaped {
+                particle,
+                x,
+                y,
+                step,
+            },
+            e => e,
+        })
+    }
+
+    fn set_geometry(&mut self, t: f64) {
+        self.geometry.clear();
+        self.geometry.extend(self.walls.iter().map(|w| w.geometry(t)));
+    }
+
+    fn update_reactions(&mut self) {
+        let nw = self.walls.len();
+        for (w, wall) in self.walls.iter_mut().enumerate() {
+            let f = self
+                .ra
+                .wall_force
+                .iter()
+                .skip(w)
+                .step_by(nw)
+                .fold(Vector::ZERO, |a, &b| a + b);
+            wall.set_reaction(-f);
+        }
+    }
+
+    fn kick(&mut self, h: f64) {
+        let min = self.min_elems();
+        self.st
+            .velocity
+            .par_iter_mut()
+            .with_min_len(min)
+            .zip(&self.ra.acceleration)
+            .for_each(|(v, &a)| *v += a * h);
+    }
+
+    /// ρ, S and x to t_{n+1}; S by the objective update [`jaumann_update`] of the Jaumann rate
+    /// (PHYSICS.md A.8).
+    fn drift(&mut self, dt: f64) {
+        let min = self.min_elems();
+        let (s, r) = (&mut self.st, &self.ra);
+        s.density
+            .par_iter_mut()
+            .with_min_len(min)
+            .zip(&r.density)
+            .for_each(|(x, &d)| *x += d * dt);
+        let (mats, ids, lg) = (&self.materials, &self.de.material, &self.de.velocity_gradient);
+        s.stress
+            .par_iter_mut()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(i, st)| {
+                let g = mats[ids[i] as usize].shear_modulus;
+                *st = jaumann_update(st, &lg[i], g, dt);
+            });
+        let xs = &r.xsph;
+        s.position
+            .par_iter_mut()
+            .with_min_len(min)
+            .enumerate()
+            .zip(&s.velocity)
+            .for_each(|((i, x), &v)| {
+                let u = if X::XSPH { v + xs[i] } else { v };
+                *x += u * dt;
+            });
+    }
+
+    fn next_dt(&self) -> f64 {
+        match self.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Courant(c) => c * self.stable_time_step(),
+        }
+    }
+
+    /// The Courant-1 time step `min_i h/(c_i + |v_i|)` of the current state \[s\].
+    pub fn stable_time_step(&self) -> f64 {
+        let vmax = self
+            .de
+            .signal_speed
+            .iter()
+            .zip(&self.st.velocity)
+            .map(|(&c, v)| c + v.length())
+            .fold(self.effects.max_speed(), f64::max);
+        self.h / vmax
+    }
+
+    fn update_signal_speed(&mut self) {
+        let (st, mats, mat_id) = (&self.st, &self.materials, &self.de.material);
+        let energy = &st.energy;
+        self.de
+            .signal_speed
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, c)| {
+                let m = &mats[mat_id[i] as usize];
+                let e = if X::ENERGY { energy[i] } else { 0.0 };
+                let rho = st.density[i];
+                *c = m.signal_speed(m.eos.evaluate(rho, e).sound_speed, rho);
+            });
+    }
+
+    fn apply_constraints(&mut self, t: f64) {
+        if X::CONSTRAIN {
+            self.effects
+                .constrain(t, &self.st.position, &mut self.st.velocity);
+        }
+    }
+
+    fn kernel_pass(&mut self) {
+        let (x, h, k) = (&self.st.position, self.h, self.kernel);
+        self.grad.resize(self.nl.pairs(), Vector::ZERO);
+        let grain = self.grain();
+        for_each_row_mut(&mut self.grad, &self.nl.offsets, grain, &|i, row: &mut [Vector]| {
+            let xi = x[i];
+            let nb = self.nl.row(i);
+            for (g, &j) in row.iter_mut().zip(nb) {
+                let x_ij = xi - x[j as usize];
+                *g = k.grad(x_ij, x_ij.length(), h);
+            }
+        });
+        if X::NEEDS_W {
+            self.wslot.resize(self.nl.pairs(), 0.0);
+            for_each_row_mut(&mut self.wslot, &self.nl.offsets, grain, &|i, row: &mut [f64]| {
+                let xi = x[i];
+                let nb = self.nl.row(i);
+                for (w, &j) in row.iter_mut().zip(nb) {
+                    *w = k.w((xi - x[j as usize]).length(), h);
+                }
+            });
+        }
+    }
+
+    #[inline]
+    fn pair_mask(&self, i: usize, j: usize) -> f64 {
+        if M::ACTIVE {
+            self.mask
+                .factor(PairState::new(self.fr.mode[i], self.fr.mode[j]))
+        } else {
+            1.0
+        }
+    }
+
+    /// Row i of pair pass 1: kernel correction, velocity gradient, continuity.
+    ///
+    /// `M_i = Σ_j V_j ∇_iW_ij ⊗ (x_j − x_i)`, `B_i = M_i⁻¹` (Bonet & Lok 1999; identity when the
+    /// correction is off, or when fewer than 4 neighbours or det M_i ≤ 0.05 make it ill-posed);
+    /// `L_i = −Σ_j V_j v_ij ⊗ B_i∇_iW_ij` (PHYSICS.md A.7);
+    /// `dρ_i/dt = Σ_j m_j v_ij · B_i∇_iW_ij` (A.3). `V_j = m_j/ρ_j`; masked gradients; mirror
+    /// ghosts included.
+    #[inline]
+    fn row_gradient(&self, i: usize) -> (Matrix, f64) {
+        let (x, v, rho, mass) = (&self.st.position, &self.st.velocity, &self.st.density, &self.de.mass);
+        let mut mom = Matrix::ZERO;
+        let mut lraw = Matrix::ZERO;
+        let mut craw = Matrix::ZERO;
+        let mut count = 0usize;
+        let mut add = |x_ij: Vector, v_ij: Vector, g: Vector, m_j: f64, rho_j: f64| {
+            let vol = m_j / rho_j;
+            let vg = outer(v_ij, g);
+            mom += outer(g, -x_ij) * vol;
+            lraw -= vg * vol;
+            craw += vg * m_j;
+            count += 1;
+        };
+        let range = self.nl.range(i);
+        let row = &self.nl.indices[range.clone()];
+        for (&j, &g) in row.iter().zip(&self.grad[range]) {
+            let j = j as usize;
+            let f = self.pair_mask(i, j);
+            if M::ACTIVE && f == 0.0 {
+                continue;
+            }
+            add(x[i] - x[j], v[i] - v[j], g * f, mass[j], rho[j]);
+        }
+        if !self.geometry.is_empty() {
+            for_each_ghost(&self.geometry, x, i, row, self.support, |w, j, x_ig, r| {
+                let f = self.pair_mask(i, j);
+                if M::ACTIVE && f == 0.0 {
+                    return;
+                }
+                let vg = self.geometry[w].ghost_velocity(v[j]);
+                let g = self.kernel.grad(x_ig, r, self.h) * f;
+                add(x_ig, v[i] - vg, g, mass[j], rho[j]);
+            });
+        }
+        let b = if self.correction && count >= 4 && mom.determinant() > 0.05 {
+            mom.inverse()
+        } else {
+            Matrix::IDENTITY
+        };
+        let l = lraw * b.transpose();
+        // Σ_j m_j v_ij · (B g) = Σ_ab B_ab C_ab with C = Σ_j m_j v_ij ⊗ g.
+        let drho = b.x_axis.dot(craw.x_axis) + b.y_axis.dot(craw.y_axis);
+        (l, drho)
+    }
+
+    fn pass_gradient(&mut self) {
+        let mut lg = std::mem::take(&mut self.de.velocity_gradient);
+        let mut dr = std::mem::take(&mut self.ra.density);
+        let min = self.min_chunks();
+        let this = &*self;
+        (lg.par_chunks_mut(CHUNK), dr.par_chunks_mut(CHUNK))
+            .into_par_iter()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(c, (lg, dr))| {
+                for r in 0..lg.len() {
+                    (lg[r], dr[r]) = this.row_gradient(c * CHUNK + r);
+                }
+            });
+        self.de.velocity_gradient = lg;
+        self.ra.density = dr;
+    }
+
+    /// Smallest number of row chunks per parallel job: small problems run on one thread
+    /// (a parallel hand-off costs more than it saves below [`SERIAL_BELOW`] particles).
+    #[inline]
+    fn min_chunks(&self) -> usize {
+        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { 1 }
+    }
+
+    /// Rows per serial leaf of [`for_each_row_mut`].
+    #[inline]
+    fn grain(&self) -> usize {
+        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { CHUNK }
+    }
+
+    /// Smallest number of elements per parallel job for element-wise passes.
+    #[inline]
+    fn min_elems(&self) -> usize {
+        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { 4096 }
+    }
+
+    #[inline]
+    fn particle_ctx(&self, i: usize, t: f64, pressure: f64) -> ParticleCtx {
+        let stress = self.st.stress[i].total(pressure);
+        ParticleCtx {
+            i,
+            time: t,
+            position: self.st.position[i],
+            velocity: self.st.velocity[i],
+            density: self.st.density[i],
+            pressure,
+            stress,
+            principal: stress.principal(),
+            mass: self.de.mass[i],
+            h: self.h,
+            dx: self.dx,
+        }
+    }
+
+    /// Particle pass A: EOS, signal speed, `P_i = σ_i/ρ_i²`, effect `prepare`.
+    fn pass_particles(&mut self, t: f64) {
+        let mut p = std::mem::take(&mut self.de.pressure);
+        let mut c = std::mem::take(&mut self.de.signal_speed);
+        let mut pm = std::mem::take(&mut self.de.pmat);
+        let mut sc = std::mem::take(&mut self.de.scratch);
+        let nch = p.len().div_ceil(CHUNK);
+        let min = self.min_chunks();
+        let this = &*self;
+        (
+            p.par_chunks_mut(CHUNK),
+            c.par_chunks_mut(CHUNK),
+            pm.par_chunks_mut(CHUNK),
+            chunks(&mut sc, 1, nch),
+        )
+            .into_par_iter()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(ch, (p, c, pm, sc))| {
+                for r in 0..p.len() {
+                    let i = ch * CHUNK + r;
+                    let mat = &this.materials[this.de.material[i] as usize];
+                    let rho = this.st.density[i];
+                    let e = if X::ENERGY { this.st.energy[i] } else { 0.0 };
+                    let pt = mat.eos.evaluate(rho, e);
+                    p[r] = pt.pressure;
+                    c[r] = mat.signal_speed(pt.sound_speed, rho);
+                    let sigma = this.st.stress[i].total(pt.pressure).in_plane();
+                    pm[r] = sigma * (1.0 / (rho * rho));
+                    if X::PREPARE {
+                        let ctx = this.particle_ctx(i, t, pt.pressure);
+                        this.effects.prepare(&ctx, &mut sc[r]);
+                    }
+                }
+            });
+        self.de.pressure = p;
+        self.de.signal_speed = c;
+        self.de.pmat = pm;
+        self.de.scratch = sc;
+    }
+
+    #[inline]
+    fn scratch(&self, i: usize) -> X::Scratch {
+        if X::PREPARE {
+            self.de.scratch[i]
+        } else {
+            X::Scratch::default()
+        }
+    }
+
+    /// Visit every interacting pair of row i — its neighbours, then the mirror ghosts — with the
+    /// pair's total contribution to dv_i/dt:
+    ///
+    /// `a_ij = m_j (P_i + P_j)·∇_iW_ij` + effect pair terms (paper Eq. 11; PHYSICS.md A.4), with
+    /// `P = σ/ρ²` and the masked gradient. The pair term is antisymmetric, so linear momentum is
+    /// conserved to round-off with a symmetric mask. The kernel correction is deliberately **not**
+    /// applied here (only to L and dρ/dt): the corrected form `σ_i B_i/ρ_i² + σ_j B_j/ρ_j²` was
+    /// measured to go unstable at platen corners (docs/validation.md). `vel` are the velocities
+    /// the effects see. `f(j, wall, acc)` gets `wall = Some(w)` for a ghost of j behind wall w.
+    #[inline]
+    fn for_each_pair<G: FnMut(usize, Option<usize>, &PairAcc)>(&self, i: usize, vel: &[Vector], mut f: G) {
+        let (x, rho, mass) = (&self.st.position, &self.st.density, &self.de.mass);
+        let (pm, c) = (&self.de.pmat, &self.de.signal_speed);
+        let pi = pm[i];
+        let si = self.scratch(i);
+        let range = self.nl.range(i);
+        let row = &self.nl.indices[range.clone()];
+        let base = range.start;
+        for (k, (&j, &g)) in row.iter().zip(&self.grad[range]).enumerate() {
+            let j = j as usize;
+            let m = self.pair_mask(i, j);
+            if M::ACTIVE && m == 0.0 {
+                continue;
+            }
+            let g = g * m;
+            let mut acc = PairAcc {
+                accel: (pi + pm[j]) * g * mass[j],
+                xsph: Vector::ZERO,
+            };
+            if X::PAIR {
+                let x_ij = x[i] - x[j];
+                let ctx = PairCtx {
+                    i,
+                    j,
+                    x_ij,
+                    r_ij: x_ij.length(),
+                    v_ij: vel[i] - vel[j],
+                    grad_w: g,
+                    w: if X::NEEDS_W { self.wslot[base + k] * m } else { 0.0 },
+                    w_ref: self.w_ref,
+                    mask: m,
+                    h: self.h,
+                    m_j: mass[j],
+                    rho_i: rho[i],
+                    rho_j: rho[j],
+                    c_i: c[i],
+                    c_j: c[j],
+                    ghost: false,
+                };
+                self.effects.pair(&ctx, &si, &self.scratch(j), &mut acc);
+            }
+            f(j, None, &acc);
+        }
+        if self.geometry.is_empty() {
+            return;
+        }
+        for_each_ghost(&self.geometry, x, i, row, self.support, |w, j, x_ig, r| {
+            let m = self.pair_mask(i, j);
+            if M::ACTIVE && m == 0.0 {
+                return;
+            }
+            let wall = &self.geometry[w];
+            let n = wall.normal;
+            let refl = Matrix::IDENTITY - outer(n, n) * 2.0;
+            let g = self.kernel.grad(x_ig, r, self.h) * m;
+            let mut acc = PairAcc {
+                accel: (pi + refl * pm[j] * refl) * g * mass[j],
+                xsph: Vector::ZERO,
+            };
+            if X::PAIR {
+                let ctx = PairCtx {
+                    i,
+                    j,
+                    x_ij: x_ig,
+                    r_ij: r,
+                    v_ij: vel[i] - wall.ghost_velocity(vel[j]),
+                    grad_w: g,
+                    w: if X::NEEDS_W { self.kernel.w(r, self.h) * m } else { 0.0 },
+                    w_ref: self.w_ref,
+                    mask: m,
+                    h: self.h,
+                    m_j: mass[j],
+                    rho_i: rho[i],
+                    rho_j: rho[j],
+                    c_i: c[i],
+                    c_j: c[j],
+                    ghost: true,
+                };
+                let sj = self.effects.mirror_scratch(&self.scratch(j), n);
+                self.effects.pair(&ctx, &si, &sj, &mut acc);
+            }
+            f(j, Some(w), &acc);
+        });
+    }
+
+    /// Row i of the momentum pass: dv_i/dt (pairs, then effect `finish`) and the XSPH velocity;
+    /// writes the force on i from each wall's ghosts.
+    #[inline]
+    fn row_momentum(&self, i: usize, t: f64, wall_force: &mut [Vector]) -> (Vector, Vector) {
+        let mut a = Vector::ZERO;
+        let mut xs = Vector::ZERO;
+        let m_i = self.de.mass[i];
+        self.for_each_pair(i, &self.st.velocity, |_, wall, acc| {
+            a += acc.accel;
+            if X::XSPH {
+                xs += acc.xsph;
+            }
+            if let Some(w) = wall {
+                wall_force[w] += acc.accel * m_i;
+            }
+        });
+        if X::FINISH {
+            let ctx = self.particle_ctx(i, t, self.de.pressure[i]);
+            self.effects.finish(&ctx, &mut a);
+        }
+        (a, xs)
+    }
+
+    fn pass_momentum(&mut self, t: f64) {
+        let mut acc = std::mem::take(&mut self.ra.acceleration);
+        let mut xs = std::mem::take(&mut self.ra.xsph);
+        let mut wf = std::mem::take(&mut self.ra.wall_force);
+        let nw = self.walls.len();
+        let nch = acc.len().div_ceil(CHUNK);
+        let min = self.min_chunks();
+        let this = &*self;
+        (acc.par_chunks_mut(CHUNK), chunks(&mut xs, 1, nch), chunks(&mut wf, nw, nch))
+            .into_par_iter()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(ch, (acc, xs, wf))| {
+                for r in 0..acc.len() {
+                    let wrow = if nw > 0 {
+                        let w = &mut wf[r * nw..(r + 1) * nw];
+                        w.fill(Vector::ZERO);
+                        w
+                    } else {
+                        &mut [][..]
+                    };
+                    let (a, x) = this.row_momentum(ch * CHUNK + r, t, wrow);
+                    acc[r] = a;
+                    if X::XSPH {
+                        xs[r] = x;
+                    }
+                }
+            });
+        self.ra.acceleration = acc;
+        self.ra.xsph = xs;
+        self.ra.wall_force = wf;
+    }
+
+    /// Energy pass (only with [`EnergyEquation`](crate::effects::EnergyEquation); PHYSICS.md
+    /// A.6): `e_i += k · (−½ Σ_j v̄_ij · a_ij)` with the same pair accelerations as the kick
+    /// `v^{n+1/2} = v^{n−1/2} + k a^n` and `v̄ = (v^{n−1/2} + v^{n+1/2})/2`. Then
+    /// `Σ m (½|v^{n+1/2}|² + e)` changes only by round-off: the discrete kinetic-energy change
+    /// `k Σ_i m_i v̄_i·a_i` is exactly balanced pair by pair.
+    fn pass_energy(&mut self, kick: f64) {
+        let mut e = std::mem::take(&mut self.st.energy);
+        let min = self.min_elems();
+        let this = &*self;
+        let (v_old, v_new) = (&this.v_old, &this.st.velocity);
+        e.par_iter_mut().with_min_len(min).enumerate().for_each(|(i, e)| {
+            let vbar = |j: usize| 0.5 * (v_old[j] + v_new[j]);
+            let vi = vbar(i);
+            let mut de = 0.0;
+            this.for_each_pair(i, v_old, |j, wall, acc| {
+                let vj = match wall {
+                    None => vbar(j),
+                    Some(w) => {
+                        let g = &this.geometry[w];
+                        0.5 * (g.ghost_velocity(v_old[j]) + g.ghost_velocity(v_new[j]))
+                    }
+                };
+                de -= 0.5 * (vi - vj).dot(acc.accel);
+            });
+            *e += kick * de;
+        });
+        self.st.energy = e;
+    }
+
+    /// Failure pass: check every intact particle on its end-of-step stress; irreversible.
+    fn failure_pass(&mut self) {
+        let mut mode = std::mem::take(&mut self.fr.mode);
+        let mut time = std::mem::take(&mut self.fr.time);
+        let mut hist = std::mem::take(&mut self.fr.history);
+        let (t, dt) = (self.time, self.last_dt);
+        let min = self.min_elems();
+        let this = &*self;
+        mode.par_iter_mut()
+            .with_min_len(min)
+            .zip(time.par_iter_mut())
+            .zip(hist.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((m, ft), h))| {
+                if m.is_failed() {
+                    return;
+                }
+                let mat = &this.materials[this.de.material[i] as usize];
+                let rho = this.st.density[i];
+                let e = if X::ENERGY { this.st.energy[i] } else { 0.0 };
+                let p = mat.eos.evaluate(rho, e).pressure;
+                let stress = this.st.stress[i].total(p);
+                let input = FailureInput {
+                    stress,
+                    principal: stress.principal(),
+                    pressure: p,
+                    dt,
+                    time: t,
+                };
+                let new = mat.failure.check(&input, h);
+                if new.is_failed() {
+                    *m = new;
+                    *ft = t;
+                }
+            });
+        self.fr.mode = mode;
+        self.fr.time = time;
+        self.fr.history = hist;
+    }
+
+    fn check_health(&self) -> Result<()> {
+        let s = &self.st;
+        let err = |quantity, particle| Error::NonFinite {
+            quantity,
+            particle,
+            step: self.step,
+        };
+        if let Some(i) = s.position.par_iter().position_first(|p| !p.is_finite()) {
+            return Err(err("position", i));
+        }
+        if let Some(i) = s.velocity.par_iter().position_first(|p| !p.is_finite()) {
+            return Err(err("velocity", i));
+        }
+        if let Some(i) = s.density.par_iter().position_first(|p| !(p.is_finite() && *p > 0.0)) {
+            return Err(err("density", i));
+        }
+        if let Some(i) = s.stress.par_iter().position_first(|p| !p.is_finite()) {
+            return Err(err("deviatoric_stress", i));
+        }
+        if let Some(i) = s.energy.par_iter().position_first(|p| !p.is_finite()) {
+            return Err(err("energy", i));
+        }
+        let (lo, hi) = self.domain;
+        if let Some(i) = s
+            .position
+            .par_iter()
+            .position_first(|p| p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y)
+        {
+            return Err(Error::ParticleEscaped {
+                particle: i,
+                x: s.position[i].x,
+                y: s.position[i].y,
+                step: self.step,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Read access and diagnostics.
+impl<K, E, F, N, M, X> Simulation<K, E, F, N, M, X>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: FailureCriterion,
+    M: KernelMask,
+    X: Effect,
+{
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.st.position.len()
+    }
+    /// `true` if there are no particles (never, after a successful build).
+    pub fn is_empty(&self) -> bool {
+        self.st.position.is_empty()
+    }
+    /// Simulation time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Number of completed steps.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+    /// The last time step taken \[s\].
+    pub fn last_time_step(&self) -> f64 {
+        self.last_dt
+    }
+    /// Smoothing length h \[m\].
+    pub fn smoothing_length(&self) -> f64 {
+        self.h
+    }
+    /// Initial particle spacing Δx \[m\].
+    pub fn spacing(&self) -> f64 {
+        self.dx
+    }
+    /// Positions \[m\].
+    pub fn positions(&self) -> &[Vector] {
+        &self.st.position
+    }
+    /// Initial positions \[m\].
+    pub fn initial_positions(&self) -> &[Vector] {
+        &self.de.initial_position
+    }
+    /// Velocities \[m/s\] (leapfrog: at the half step).
+    pub fn velocities(&self) -> &[Vector] {
+        &self.st.velocity
+    }
+    /// Densities \[kg/m³\].
+    pub fn densities(&self) -> &[f64] {
+        &self.st.density
+    }
+    /// Masses \[kg per m of thickness\].
+    pub fn masses(&self) -> &[f64] {
+        &self.de.mass
+    }
+    /// Deviatoric stresses S \[Pa\].
+    pub fn deviatoric_stresses(&self) -> &[Stress] {
+        &self.st.stress
+    }
+    /// Specific internal energy \[J/kg\]; `None` unless the scene has the energy equation.
+    pub fn energies(&self) -> Option<&[f64]> {
+        if X::ENERGY { Some(&self.st.energy) } else { None }
+    }
+    /// Velocity gradients L_i = ∂v^α/∂x^β of the last rate evaluation \[1/s\].
+    pub fn velocity_gradients(&self) -> &[Matrix] {
+        &self.de.velocity_gradient
+    }
+    /// Failure modes; `None` unless a failure criterion or a mask is active.
+    pub fn failure_modes(&self) -> Option<&[FailureMode]> {
+        if self.fr.mode.is_empty() { None } else { Some(&self.fr.mode) }
+    }
+    /// Failure times \[s\] (NaN for intact particles); `None` as for [`Self::failure_modes`].
+    pub fn failure_times(&self) -> Option<&[f64]> {
+        if self.fr.time.is_empty() { None } else { Some(&self.fr.time) }
+    }
+    /// Mark particles as failed before the run (e.g. PDSM seeding with
+    /// [`FailureMode::PreExisting`]); ignored when neither a criterion nor a mask is active.
+    pub fn set_failure_mode(&mut self, i: usize, mode: FailureMode) {
+        if let Some(m) = self.fr.mode.get_mut(i) {
+            *m = mode;
+            self.fr.time[i] = self.time;
+        }
+    }
+    /// The walls, with their displacements and reactions.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+    /// The current neighbour list (of the last rate evaluation).
+    pub fn neighbour_list(&self) -> &NeighbourList {
+        &self.nl
+    }
+    /// Pressure of particle i from its current density (and energy) \[Pa\].
+    pub fn pressure(&self, i: usize) -> f64 {
+        let mat = &self.materials[self.de.material[i] as usize];
+        let e = if X::ENERGY { self.st.energy[i] } else { 0.0 };
+        mat.eos.evaluate(self.st.density[i], e).pressure
+    }
+    /// Total stress σ = −pI + S of particle i (tension-positive) \[Pa\].
+    pub fn stress(&self, i: usize) -> Stress {
+        self.st.stress[i].total(self.pressure(i))
+    }
+    /// Total linear momentum Σ m v \[kg m/s per m\] (summed in index order).
+    pub fn linear_momentum(&self) -> Vector {
+        self.st
+            .velocity
+            .iter()
+            .zip(&self.de.mass)
+            .fold(Vector::ZERO, |p, (&v, &m)| p + v * m)
+    }
+    /// Kinetic energy Σ ½ m |v|² \[J per m\].
+    pub fn kinetic_energy(&self) -> f64 {
+        self.st
+            .velocity
+            .iter()
+            .zip(&self.de.mass)
+            .map(|(v, &m)| 0.5 * m * v.length_squared())
+            .sum()
+    }
+    /// Internal energy Σ m e \[J per m\]; `None` without the energy equation.
+    pub fn internal_energy(&self) -> Option<f64> {
+        self.energies()
+            .map(|e| e.iter().zip(&self.de.mass).map(|(&e, &m)| m * e).sum())
+    }
+    /// Elastic strain energy Σ V (p²/(2K) + S:S/(4G)) estimated with each particle's linearised
+    /// moduli \[J per m\] (for the quasi-static check E_kin/E_strain); K from the EOS sound speed.
+    pub fn strain_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| {
+                let mat = &self.materials[self.de.material[i] as usize];
+                let rho = self.st.density[i];
+                let pt = mat.eos.evaluate(rho, 0.0);
+                let k = rho * pt.sound_speed * pt.sound_speed;
+                let s = self.st.stress[i];
+                let ss = s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + 2.0 * s.xy * s.xy;
+                let vol = self.de.mass[i] / rho;
+                let shear = if mat.shear_modulus > 0.0 { ss / (4.0 * mat.shear_modulus) } else { 0.0 };
+                vol * (pt.pressure * pt.pressure / (2.0 * k) + shear)
+            })
+            .sum()
+    }
+    /// Mutable velocities (for imposing initial conditions after build).
+    pub fn velocities_mut(&mut self) -> &mut [Vector] {
+        &mut self.st.velocity
+    }
+}
