@@ -32,7 +32,9 @@ pub enum Error {
     #[error("the specimen holds no particles")]
     EmptySpecimen,
     /// No material was given, or a particle refers to a material that does not exist.
-    #[error("particle {particle} uses material {material}, but only {count} material(s) are defined")]
+    #[error(
+        "particle {particle} uses material {material}, but only {count} material(s) are defined"
+    )]
     UnknownMaterial {
         /// Particle index.
         particle: usize,
@@ -42,7 +44,9 @@ pub enum Error {
         count: usize,
     },
     /// A fixed time step is above the stability (CFL) limit of the initial state.
-    #[error("time step {dt} s exceeds the stability limit {limit} s (Courant number {courant} > {max_courant})")]
+    #[error(
+        "time step {dt} s exceeds the stability limit {limit} s (Courant number {courant} > {max_courant})"
+    )]
     TimeStepTooLarge {
         /// Requested time step [s].
         dt: f64,

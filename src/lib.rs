@@ -43,6 +43,11 @@ pub mod setup;
 mod simulation;
 
 pub use error::{Error, Result};
+
+/// The README's embedding example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
 pub use material::{Elastic, Material};
 pub use math::{DIM, Matrix, Principal, Stress, Vector, at, outer};
 pub use setup::Specimen;
@@ -60,5 +65,5 @@ pub mod prelude {
     pub use crate::kernel::{CubicSpline, WendlandC2};
     pub use crate::mask::{NoMask, PairMask, RowMask};
     pub use crate::neighbour::{BruteForce, CellList};
-    pub use crate::{Elastic, Error, Material, Specimen, Stress, TimeStep, Vector, Simulation};
+    pub use crate::{Elastic, Error, Material, Simulation, Specimen, Stress, TimeStep, Vector};
 }

@@ -152,7 +152,12 @@ impl Add for Stress {
     type Output = Stress;
     #[inline]
     fn add(self, o: Stress) -> Stress {
-        Stress::new(self.xx + o.xx, self.yy + o.yy, self.xy + o.xy, self.zz + o.zz)
+        Stress::new(
+            self.xx + o.xx,
+            self.yy + o.yy,
+            self.xy + o.xy,
+            self.zz + o.zz,
+        )
     }
 }
 
@@ -167,7 +172,12 @@ impl Sub for Stress {
     type Output = Stress;
     #[inline]
     fn sub(self, o: Stress) -> Stress {
-        Stress::new(self.xx - o.xx, self.yy - o.yy, self.xy - o.xy, self.zz - o.zz)
+        Stress::new(
+            self.xx - o.xx,
+            self.yy - o.yy,
+            self.xy - o.xy,
+            self.zz - o.zz,
+        )
     }
 }
 

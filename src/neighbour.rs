@@ -89,7 +89,10 @@ impl NeighbourSearch for CellList {
             return;
         }
         let (lo, hi) = x.iter().fold(
-            (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY)),
+            (
+                Vector::splat(f64::INFINITY),
+                Vector::splat(f64::NEG_INFINITY),
+            ),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
         );
         // Slightly larger than R so rounding in the cell index can never separate a pair by two
@@ -149,11 +152,15 @@ impl NeighbourSearch for CellList {
         self.counts.clear();
         self.counts.resize(n, 0);
         let min = if n < 4096 { usize::MAX } else { 1024 };
-        self.counts.par_iter_mut().with_min_len(min).enumerate().for_each(|(i, c)| {
-            let mut k = 0u32;
-            grid.visit(i, |_| k += 1);
-            *c = k;
-        });
+        self.counts
+            .par_iter_mut()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(i, c)| {
+                let mut k = 0u32;
+                grid.visit(i, |_| k += 1);
+                *c = k;
+            });
         out.offsets.reserve(n);
         let mut total = 0u32;
         for &c in &self.counts {
@@ -162,13 +169,18 @@ impl NeighbourSearch for CellList {
         }
         out.indices.resize(total as usize, 0);
         let grain = if n < 4096 { usize::MAX } else { 256 };
-        for_each_row_mut(&mut out.indices, &out.offsets, grain, &|i, row: &mut [u32]| {
-            let mut k = 0;
-            grid.visit(i, |j| {
-                row[k] = j;
-                k += 1;
-            });
-        });
+        for_each_row_mut(
+            &mut out.indices,
+            &out.offsets,
+            grain,
+            &|i, row: &mut [u32]| {
+                let mut k = 0;
+                grid.visit(i, |j| {
+                    row[k] = j;
+                    k += 1;
+                });
+            },
+        );
     }
 }
 
@@ -188,7 +200,10 @@ impl Grid<'_> {
     #[inline]
     fn cell(&self, p: Vector) -> (usize, usize) {
         let c = ((p - self.lo) / self.size).floor();
-        ((c.x as usize).min(self.nx - 1), (c.y as usize).min(self.ny - 1))
+        (
+            (c.x as usize).min(self.nx - 1),
+            (c.y as usize).min(self.ny - 1),
+        )
     }
 
     /// Call `f(j)` for every neighbour j of i, in a fixed order.
@@ -199,7 +214,8 @@ impl Grid<'_> {
         for gy in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
             for gx in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
                 let c = gy * self.nx + gx;
-                let cell = &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
+                let cell =
+                    &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
                 for &j in cell {
                     if j as usize != i && (xi - self.x[j as usize]).length_squared() < self.r2 {
                         f(j);

@@ -70,7 +70,13 @@ impl Specimen {
     pub fn ring(centre: Vector, inner: f64, outer: f64, dx: f64) -> Result<Self> {
         positive("dx", dx)?;
         positive("outer_radius", outer)?;
-        crate::error::in_range("inner_radius", inner, 0.0, outer, "must be in [0, outer_radius]")?;
+        crate::error::in_range(
+            "inner_radius",
+            inner,
+            0.0,
+            outer,
+            "must be in [0, outer_radius]",
+        )?;
         let k = (outer / dx).ceil() as i64 + 1;
         let mut pos = Vec::new();
         for j in -k..=k {
@@ -164,9 +170,15 @@ impl Specimen {
     /// Axis-aligned bounding box of the particle *volumes* (centres ± Δx/2).
     pub fn bounds(&self) -> (Vector, Vector) {
         let (lo, hi) = self.position.iter().fold(
-            (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY)),
+            (
+                Vector::splat(f64::INFINITY),
+                Vector::splat(f64::NEG_INFINITY),
+            ),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
         );
-        (lo - Vector::splat(0.5 * self.dx), hi + Vector::splat(0.5 * self.dx))
+        (
+            lo - Vector::splat(0.5 * self.dx),
+            hi + Vector::splat(0.5 * self.dx),
+        )
     }
 }

@@ -187,7 +187,9 @@ impl Simulation {
     /// Start building a simulation of `specimen`. The builder starts with the cubic spline,
     /// Mie–Grüneisen (type only: give a [`Material`]), no failure, the cell list, no mask and
     /// no effects.
-    pub fn builder(specimen: Specimen) -> Builder<CubicSpline, MieGruneisen, NoFailure, CellList, NoMask, ()> {
+    pub fn builder(
+        specimen: Specimen,
+    ) -> Builder<CubicSpline, MieGruneisen, NoFailure, CellList, NoMask, ()> {
         Builder {
             specimen,
             kernel: CubicSpline,
@@ -347,7 +349,11 @@ where
                 count: 0,
             });
         }
-        if let Some(i) = sp.material.iter().position(|&m| m as usize >= self.materials.len()) {
+        if let Some(i) = sp
+            .material
+            .iter()
+            .position(|&m| m as usize >= self.materials.len())
+        {
             return Err(Error::UnknownMaterial {
                 particle: i,
                 material: sp.material[i],
@@ -372,7 +378,13 @@ where
                 index: i,
             });
         }
-        in_range("smoothing_ratio", self.h_over_dx, 1.0, 2.0, "h/dx must be in [1, 2]")?;
+        in_range(
+            "smoothing_ratio",
+            self.h_over_dx,
+            1.0,
+            2.0,
+            "h/dx must be in [1, 2]",
+        )?;
         let mut walls = self.walls;
         for (k, w) in walls.iter_mut().enumerate() {
             w.validate(k)?;
@@ -382,7 +394,13 @@ where
                 crate::error::positive("time_step", dt)?;
             }
             TimeStep::Courant(c) => {
-                in_range("courant", c, f64::MIN_POSITIVE, MAX_COURANT, "must be in (0, 0.5]")?;
+                in_range(
+                    "courant",
+                    c,
+                    f64::MIN_POSITIVE,
+                    MAX_COURANT,
+                    "must be in (0, 0.5]",
+                )?;
             }
         }
         let dx = sp.dx;
@@ -442,9 +460,21 @@ where
             energy: if X::ENERGY { vec![0.0; n] } else { Vec::new() },
         };
         let fr = Fracture {
-            mode: if active_fr { vec![FailureMode::Intact; n] } else { Vec::new() },
-            time: if active_fr { vec![f64::NAN; n] } else { Vec::new() },
-            history: if F::ACTIVE { vec![F::History::default(); n] } else { Vec::new() },
+            mode: if active_fr {
+                vec![FailureMode::Intact; n]
+            } else {
+                Vec::new()
+            },
+            time: if active_fr {
+                vec![f64::NAN; n]
+            } else {
+                Vec::new()
+            },
+            history: if F::ACTIVE {
+                vec![F::History::default(); n]
+            } else {
+                Vec::new()
+            },
         };
         let de = Derived {
             mass,
@@ -454,12 +484,20 @@ where
             signal_speed: vec![0.0; n],
             velocity_gradient: vec![Matrix::ZERO; n],
             pmat: vec![Matrix::ZERO; n],
-            scratch: if X::PREPARE { vec![X::Scratch::default(); n] } else { Vec::new() },
+            scratch: if X::PREPARE {
+                vec![X::Scratch::default(); n]
+            } else {
+                Vec::new()
+            },
         };
         let ra = Rates {
             density: vec![0.0; n],
             acceleration: vec![Vector::ZERO; n],
-            xsph: if X::XSPH { vec![Vector::ZERO; n] } else { Vec::new() },
+            xsph: if X::XSPH {
+                vec![Vector::ZERO; n]
+            } else {
+                Vec::new()
+            },
             wall_force: vec![Vector::ZERO; n * walls.len()],
         };
         let mut sim = Simulation {
@@ -652,7 +690,8 @@ where
 
     fn set_geometry(&mut self, t: f64) {
         self.geometry.clear();
-        self.geometry.extend(self.walls.iter().map(|w| w.geometry(t)));
+        self.geometry
+            .extend(self.walls.iter().map(|w| w.geometry(t)));
     }
 
     fn update_reactions(&mut self) {
@@ -689,7 +728,11 @@ where
             .with_min_len(min)
             .zip(&r.density)
             .for_each(|(x, &d)| *x += d * dt);
-        let (mats, ids, lg) = (&self.materials, &self.de.material, &self.de.velocity_gradient);
+        let (mats, ids, lg) = (
+            &self.materials,
+            &self.de.material,
+            &self.de.velocity_gradient,
+        );
         s.stress
             .par_iter_mut()
             .with_min_len(min)
@@ -755,23 +798,33 @@ where
         let (x, h, k) = (&self.st.position, self.h, self.kernel);
         self.grad.resize(self.nl.pairs(), Vector::ZERO);
         let grain = self.grain();
-        for_each_row_mut(&mut self.grad, &self.nl.offsets, grain, &|i, row: &mut [Vector]| {
-            let xi = x[i];
-            let nb = self.nl.row(i);
-            for (g, &j) in row.iter_mut().zip(nb) {
-                let x_ij = xi - x[j as usize];
-                *g = k.grad(x_ij, x_ij.length(), h);
-            }
-        });
-        if X::NEEDS_W {
-            self.wslot.resize(self.nl.pairs(), 0.0);
-            for_each_row_mut(&mut self.wslot, &self.nl.offsets, grain, &|i, row: &mut [f64]| {
+        for_each_row_mut(
+            &mut self.grad,
+            &self.nl.offsets,
+            grain,
+            &|i, row: &mut [Vector]| {
                 let xi = x[i];
                 let nb = self.nl.row(i);
-                for (w, &j) in row.iter_mut().zip(nb) {
-                    *w = k.w((xi - x[j as usize]).length(), h);
+                for (g, &j) in row.iter_mut().zip(nb) {
+                    let x_ij = xi - x[j as usize];
+                    *g = k.grad(x_ij, x_ij.length(), h);
                 }
-            });
+            },
+        );
+        if X::NEEDS_W {
+            self.wslot.resize(self.nl.pairs(), 0.0);
+            for_each_row_mut(
+                &mut self.wslot,
+                &self.nl.offsets,
+                grain,
+                &|i, row: &mut [f64]| {
+                    let xi = x[i];
+                    let nb = self.nl.row(i);
+                    for (w, &j) in row.iter_mut().zip(nb) {
+                        *w = k.w((xi - x[j as usize]).length(), h);
+                    }
+                },
+            );
         }
     }
 
@@ -794,7 +847,12 @@ where
     /// ghosts included.
     #[inline]
     fn row_gradient(&self, i: usize) -> (Matrix, f64) {
-        let (x, v, rho, mass) = (&self.st.position, &self.st.velocity, &self.st.density, &self.de.mass);
+        let (x, v, rho, mass) = (
+            &self.st.position,
+            &self.st.velocity,
+            &self.st.density,
+            &self.de.mass,
+        );
         let mut mom = Matrix::ZERO;
         let mut lraw = Matrix::ZERO;
         let mut craw = Matrix::ZERO;
@@ -861,19 +919,31 @@ where
     /// (a parallel hand-off costs more than it saves below [`SERIAL_BELOW`] particles).
     #[inline]
     fn min_chunks(&self) -> usize {
-        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { 1 }
+        if self.st.position.len() < SERIAL_BELOW {
+            usize::MAX
+        } else {
+            1
+        }
     }
 
     /// Rows per serial leaf of [`for_each_row_mut`].
     #[inline]
     fn grain(&self) -> usize {
-        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { CHUNK }
+        if self.st.position.len() < SERIAL_BELOW {
+            usize::MAX
+        } else {
+            CHUNK
+        }
     }
 
     /// Smallest number of elements per parallel job for element-wise passes.
     #[inline]
     fn min_elems(&self) -> usize {
-        if self.st.position.len() < SERIAL_BELOW { usize::MAX } else { 4096 }
+        if self.st.position.len() < SERIAL_BELOW {
+            usize::MAX
+        } else {
+            4096
+        }
     }
 
     #[inline]
@@ -954,7 +1024,12 @@ where
     /// measured to go unstable at platen corners (docs/validation.md). `vel` are the velocities
     /// the effects see. `f(j, wall, acc)` gets `wall = Some(w)` for a ghost of j behind wall w.
     #[inline]
-    fn for_each_pair<G: FnMut(usize, Option<usize>, &PairAcc)>(&self, i: usize, vel: &[Vector], mut f: G) {
+    fn for_each_pair<G: FnMut(usize, Option<usize>, &PairAcc)>(
+        &self,
+        i: usize,
+        vel: &[Vector],
+        mut f: G,
+    ) {
         let (x, rho, mass) = (&self.st.position, &self.st.density, &self.de.mass);
         let (pm, c) = (&self.de.pmat, &self.de.signal_speed);
         let pi = pm[i];
@@ -982,7 +1057,11 @@ where
                     r_ij: x_ij.length(),
                     v_ij: vel[i] - vel[j],
                     grad_w: g,
-                    w: if X::NEEDS_W { self.wslot[base + k] * m } else { 0.0 },
+                    w: if X::NEEDS_W {
+                        self.wslot[base + k] * m
+                    } else {
+                        0.0
+                    },
                     w_ref: self.w_ref,
                     mask: m,
                     h: self.h,
@@ -1021,7 +1100,11 @@ where
                     r_ij: r,
                     v_ij: vel[i] - wall.ghost_velocity(vel[j]),
                     grad_w: g,
-                    w: if X::NEEDS_W { self.kernel.w(r, self.h) * m } else { 0.0 },
+                    w: if X::NEEDS_W {
+                        self.kernel.w(r, self.h) * m
+                    } else {
+                        0.0
+                    },
                     w_ref: self.w_ref,
                     mask: m,
                     h: self.h,
@@ -1070,7 +1153,11 @@ where
         let nch = acc.len().div_ceil(CHUNK);
         let min = self.min_chunks();
         let this = &*self;
-        (acc.par_chunks_mut(CHUNK), chunks(&mut xs, 1, nch), chunks(&mut wf, nw, nch))
+        (
+            acc.par_chunks_mut(CHUNK),
+            chunks(&mut xs, 1, nch),
+            chunks(&mut wf, nw, nch),
+        )
             .into_par_iter()
             .with_min_len(min)
             .enumerate()
@@ -1105,22 +1192,25 @@ where
         let min = self.min_elems();
         let this = &*self;
         let (v_old, v_new) = (&this.v_old, &this.st.velocity);
-        e.par_iter_mut().with_min_len(min).enumerate().for_each(|(i, e)| {
-            let vbar = |j: usize| 0.5 * (v_old[j] + v_new[j]);
-            let vi = vbar(i);
-            let mut de = 0.0;
-            this.for_each_pair(i, v_old, |j, wall, acc| {
-                let vj = match wall {
-                    None => vbar(j),
-                    Some(w) => {
-                        let g = &this.geometry[w];
-                        0.5 * (g.ghost_velocity(v_old[j]) + g.ghost_velocity(v_new[j]))
-                    }
-                };
-                de -= 0.5 * (vi - vj).dot(acc.accel);
+        e.par_iter_mut()
+            .with_min_len(min)
+            .enumerate()
+            .for_each(|(i, e)| {
+                let vbar = |j: usize| 0.5 * (v_old[j] + v_new[j]);
+                let vi = vbar(i);
+                let mut de = 0.0;
+                this.for_each_pair(i, v_old, |j, wall, acc| {
+                    let vj = match wall {
+                        None => vbar(j),
+                        Some(w) => {
+                            let g = &this.geometry[w];
+                            0.5 * (g.ghost_velocity(v_old[j]) + g.ghost_velocity(v_new[j]))
+                        }
+                    };
+                    de -= 0.5 * (vi - vj).dot(acc.accel);
+                });
+                *e += kick * de;
             });
-            *e += kick * de;
-        });
         self.st.energy = e;
     }
 
@@ -1171,13 +1261,17 @@ where
             particle,
             step: self.step,
         };
-        if let Some(i) = s.position.par_iter().position_first(|p| !p.is_finite()) {
-            return Err(err("position", i));
-        }
         if let Some(i) = s.velocity.par_iter().position_first(|p| !p.is_finite()) {
             return Err(err("velocity", i));
         }
-        if let Some(i) = s.density.par_iter().position_first(|p| !(p.is_finite() && *p > 0.0)) {
+        if let Some(i) = s.position.par_iter().position_first(|p| !p.is_finite()) {
+            return Err(err("position", i));
+        }
+        if let Some(i) = s
+            .density
+            .par_iter()
+            .position_first(|p| !(p.is_finite() && *p > 0.0))
+        {
             return Err(err("density", i));
         }
         if let Some(i) = s.stress.par_iter().position_first(|p| !p.is_finite()) {
@@ -1266,7 +1360,11 @@ where
     }
     /// Specific internal energy \[J/kg\]; `None` unless the scene has the energy equation.
     pub fn energies(&self) -> Option<&[f64]> {
-        if X::ENERGY { Some(&self.st.energy) } else { None }
+        if X::ENERGY {
+            Some(&self.st.energy)
+        } else {
+            None
+        }
     }
     /// Velocity gradients L_i = ∂v^α/∂x^β of the last rate evaluation \[1/s\].
     pub fn velocity_gradients(&self) -> &[Matrix] {
@@ -1274,11 +1372,19 @@ where
     }
     /// Failure modes; `None` unless a failure criterion or a mask is active.
     pub fn failure_modes(&self) -> Option<&[FailureMode]> {
-        if self.fr.mode.is_empty() { None } else { Some(&self.fr.mode) }
+        if self.fr.mode.is_empty() {
+            None
+        } else {
+            Some(&self.fr.mode)
+        }
     }
     /// Failure times \[s\] (NaN for intact particles); `None` as for [`Self::failure_modes`].
     pub fn failure_times(&self) -> Option<&[f64]> {
-        if self.fr.time.is_empty() { None } else { Some(&self.fr.time) }
+        if self.fr.time.is_empty() {
+            None
+        } else {
+            Some(&self.fr.time)
+        }
     }
     /// Mark particles as failed before the run (e.g. PDSM seeding with
     /// [`FailureMode::PreExisting`]); ignored when neither a criterion nor a mask is active.
@@ -1340,7 +1446,11 @@ where
                 let s = self.st.stress[i];
                 let ss = s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + 2.0 * s.xy * s.xy;
                 let vol = self.de.mass[i] / rho;
-                let shear = if mat.shear_modulus > 0.0 { ss / (4.0 * mat.shear_modulus) } else { 0.0 };
+                let shear = if mat.shear_modulus > 0.0 {
+                    ss / (4.0 * mat.shear_modulus)
+                } else {
+                    0.0
+                };
                 vol * (pt.pressure * pt.pressure / (2.0 * k) + shear)
             })
             .sum()

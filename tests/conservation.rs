@@ -28,6 +28,10 @@ fn momentum_conserved_in_two_body_collision() {
     // Long enough for the discs to meet (gap ≈ 2.5 mm at 100 m/s closing speed: 25 µs).
     sim.run_until(60e-6).unwrap();
     let dp = (sim.linear_momentum() - p0).length() / scale;
+    println!(
+        "two-body collision: relative momentum change {dp:.2e}, KE {:.3} of initial",
+        sim.kinetic_energy() / ke0
+    );
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
     // They did collide: kinetic energy went into elastic waves.
     assert!(sim.kinetic_energy() < 0.95 * ke0, "no collision happened");
@@ -58,10 +62,14 @@ fn total_energy_drift_below_one_percent_over_2000_steps() {
         min_ke = min_ke.min(sim.kinetic_energy());
     }
     assert_eq!(sim.steps(), 2000);
+    println!("energy drift over 2000 steps: {worst:.2e}");
     assert!(worst < 0.01, "energy drift {worst:e}");
     // Energy really moved between kinetic and internal (the test would be empty otherwise) …
     assert!(min_ke < 0.7 * e0, "min kinetic energy {min_ke:e} of {e0:e}");
     // … and the internal energy is the elastic strain energy stored by the stresses.
     let (ie, se) = (sim.internal_energy().unwrap(), sim.strain_energy());
-    assert!((ie - se).abs() < 0.05 * e0, "internal {ie:e} vs strain energy {se:e}");
+    assert!(
+        (ie - se).abs() < 0.05 * e0,
+        "internal {ie:e} vs strain energy {se:e}"
+    );
 }

@@ -53,7 +53,10 @@ fn fd_check<K: Kernel>(k: K, q: f64, h: f64) {
     let fd = (k.w(r + eps, h) - k.w(r - eps, h)) / (2.0 * eps);
     let an = k.dw_dr(r, h);
     let scale = k.dw_dr(0.8 * h, h).abs();
-    assert!((fd - an).abs() < 1e-6 * scale, "q = {q}: fd {fd} vs analytic {an}");
+    assert!(
+        (fd - an).abs() < 1e-6 * scale,
+        "q = {q}: fd {fd} vs analytic {an}"
+    );
 }
 
 proptest! {

@@ -6,7 +6,9 @@ use proptest::prelude::*;
 use std::collections::BTreeSet;
 
 fn sets(nl: &NeighbourList) -> Vec<BTreeSet<u32>> {
-    (0..nl.len()).map(|i| nl.row(i).iter().copied().collect()).collect()
+    (0..nl.len())
+        .map(|i| nl.row(i).iter().copied().collect())
+        .collect()
 }
 
 fn compare(x: &[Vector], radius: f64) {
@@ -23,7 +25,15 @@ fn pairs_at_the_radius() {
     // several directions and far from the origin so that rounding in the cell index matters.
     let mut x = Vec::new();
     for (k, f) in [0.9999, 1.0, 1.0001].iter().enumerate() {
-        for (d, dir) in [Vector::X, Vector::Y, Vector::new(0.6, 0.8), Vector::new(-0.8, 0.6)].iter().enumerate() {
+        for (d, dir) in [
+            Vector::X,
+            Vector::Y,
+            Vector::new(0.6, 0.8),
+            Vector::new(-0.8, 0.6),
+        ]
+        .iter()
+        .enumerate()
+        {
             let base = Vector::new(10.0 + 3.0 * k as f64, 20.0 + 3.0 * d as f64);
             x.push(base);
             x.push(base + *dir * (r * f));
@@ -48,12 +58,17 @@ fn pairs_at_the_radius() {
 
 #[test]
 fn rows_are_in_particle_order_and_full() {
-    let x: Vec<Vector> = (0..50).map(|i| Vector::new((i % 7) as f64 * 0.1, (i / 7) as f64 * 0.1)).collect();
+    let x: Vec<Vector> = (0..50)
+        .map(|i| Vector::new((i % 7) as f64 * 0.1, (i / 7) as f64 * 0.1))
+        .collect();
     let mut nl = NeighbourList::default();
     CellList::default().build(&x, 0.25, &mut nl);
     for i in 0..x.len() {
         for &j in nl.row(i) {
-            assert!(nl.row(j as usize).contains(&(i as u32)), "list must be symmetric");
+            assert!(
+                nl.row(j as usize).contains(&(i as u32)),
+                "list must be symmetric"
+            );
         }
     }
 }

@@ -18,8 +18,14 @@ fn peak_position(sim: &impl PeakSource, x_min: f64, dx: f64) -> f64 {
             cnt[k] += 1;
         }
     }
-    let prof: Vec<f64> = sum.iter().zip(&cnt).map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 }).collect();
-    let k = (1..nbins - 1).max_by(|&a, &b| prof[a].total_cmp(&prof[b])).unwrap();
+    let prof: Vec<f64> = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+        .collect();
+    let k = (1..nbins - 1)
+        .max_by(|&a, &b| prof[a].total_cmp(&prof[b]))
+        .unwrap();
     let (a, b, c) = (prof[k - 1], prof[k], prof[k + 1]);
     let off = 0.5 * (a - c) / (a - 2.0 * b + c);
     (k as f64 + 0.5 + off) * dx
@@ -67,7 +73,11 @@ fn p_wave_speed_in_confined_strip() {
     let (t2, p2) = (sim.time(), peak_position(&sim, x0 + 5e-3, dx));
     let c = (p2 - p1) / (t2 - t1);
     let rel = c / rock.p_wave_speed() - 1.0;
-    println!("c_P measured {c:.1} m/s, reference {:.1} m/s ({:+.2} %)", rock.p_wave_speed(), 100.0 * rel);
+    println!(
+        "c_P measured {c:.1} m/s, reference {:.1} m/s ({:+.2} %)",
+        rock.p_wave_speed(),
+        100.0 * rel
+    );
     assert!(rel.abs() < 0.02, "P-wave speed {c} m/s");
 }
 
@@ -89,7 +99,11 @@ fn uniaxial_compression_modulus_and_poisson_ratio() {
         .build()
         .unwrap();
     let width = |x: &[Vector]| {
-        let (a, b) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));
+        let (a, b) = x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.x), b.max(p.x))
+            });
         b - a
     };
     let w0 = width(sim.positions());
@@ -105,7 +119,11 @@ fn uniaxial_compression_modulus_and_poisson_ratio() {
     let modulus = common::slope(&sig);
     let ratio = common::slope(&lat);
     let (e_ref, r_ref) = (rock.plane_strain_modulus(), -0.14 / 0.86);
-    println!("modulus {:.3} GPa (ref {:.3}), lateral/axial {ratio:.4} (ref {r_ref:.4})", modulus / 1e9, e_ref / 1e9);
+    println!(
+        "modulus {:.3} GPa (ref {:.3}), lateral/axial {ratio:.4} (ref {r_ref:.4})",
+        modulus / 1e9,
+        e_ref / 1e9
+    );
     assert!((modulus / e_ref - 1.0).abs() < 0.03, "modulus {modulus:e}");
     assert!((ratio / r_ref - 1.0).abs() < 0.05, "strain ratio {ratio}");
     // Quasi-static: kinetic energy is a small fraction of the strain energy.
@@ -122,7 +140,8 @@ fn rigid_rotation_keeps_invariants_and_rotates_stress() {
         .unwrap()
         .with_stress(|_| s0)
         .with_velocity(|x| Vector::new(-omega * x.y, omega * x.x));
-    let spin = PrescribedVelocity::new(move |_t, x: Vector| Some(Vector::new(-omega * x.y, omega * x.x)));
+    let spin =
+        PrescribedVelocity::new(move |_t, x: Vector| Some(Vector::new(-omega * x.y, omega * x.x)));
     let mut sim = Simulation::builder(specimen)
         .material(Material::elastic(common::rock()))
         .gradient_correction(true)
@@ -132,18 +151,48 @@ fn rigid_rotation_keeps_invariants_and_rotates_stress() {
     let n = sim.len();
     let p0: Vec<f64> = (0..n).map(|i| sim.pressure(i)).collect();
     let j0: Vec<f64> = (0..n).map(|i| sim.stress(i).j2()).collect();
-    assert!((p0[0] - 4e6 / 3.0).abs() < 1.0, "initial pressure {}", p0[0]);
+    assert!(
+        (p0[0] - 4e6 / 3.0).abs() < 1.0,
+        "initial pressure {}",
+        p0[0]
+    );
     let t_end = std::f64::consts::FRAC_PI_2 / omega;
     sim.run_until(t_end).unwrap();
     let angle = omega * sim.time();
     let expect = s0.rotated(angle);
     let scale = s0.j2().sqrt();
+    let (mut dp, mut dj, mut ds) = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..n {
         let s = sim.stress(i);
-        assert!((sim.pressure(i) / p0[i] - 1.0).abs() < 1e-3, "p drift at {i}");
+        dp = dp.max((sim.pressure(i) / p0[i] - 1.0).abs());
+        dj = dj.max((s.j2() / j0[i] - 1.0).abs());
+        ds = ds.max(
+            [(s.xx, expect.xx), (s.xy, expect.xy)]
+                .iter()
+                .map(|(a, b)| (a - b).abs() / scale)
+                .fold(0.0, f64::max),
+        );
+    }
+    println!(
+        "rigid rotation over a quarter turn: max |dp/p| {dp:.1e}, max |dJ2/J2| {dj:.1e}, max component error {ds:.1e} of sqrt(J2)"
+    );
+    for i in 0..n {
+        let s = sim.stress(i);
+        assert!(
+            (sim.pressure(i) / p0[i] - 1.0).abs() < 1e-3,
+            "p drift at {i}"
+        );
         assert!((s.j2() / j0[i] - 1.0).abs() < 1e-3, "J2 drift at {i}");
-        for (a, b) in [(s.xx, expect.xx), (s.yy, expect.yy), (s.xy, expect.xy), (s.zz, expect.zz)] {
-            assert!((a - b).abs() < 1e-3 * scale, "particle {i}: {s:?} vs {expect:?}");
+        for (a, b) in [
+            (s.xx, expect.xx),
+            (s.yy, expect.yy),
+            (s.xy, expect.xy),
+            (s.zz, expect.zz),
+        ] {
+            assert!(
+                (a - b).abs() < 1e-3 * scale,
+                "particle {i}: {s:?} vs {expect:?}"
+            );
         }
     }
     // The components really changed (a quarter turn swaps xx and yy).
@@ -167,12 +216,14 @@ fn patch_test_linear_velocity_gives_exact_gradient() {
     let h = sim.smoothing_length();
     let x0 = sim.initial_positions().to_vec();
     let mut interior = 0;
+    let mut worst = 0.0f64;
     let norm = 3.0_f64.hypot(2.0);
     for (i, l) in sim.velocity_gradients().iter().enumerate() {
         let err = (0..2)
             .flat_map(|r| (0..2).map(move |c| (r, c)))
             .map(|(r, c)| (at(l, r, c) - at(&a, r, c)).abs())
             .fold(0.0, f64::max);
+        worst = worst.max(err / norm);
         // With the correction the gradient is exact everywhere, boundary included.
         assert!(err < 1e-10 * norm, "particle {i}: error {err:e}");
         let p = x0[i];
@@ -181,6 +232,7 @@ fn patch_test_linear_velocity_gives_exact_gradient() {
         }
     }
     assert!(interior > 100);
+    println!("patch test: max relative velocity-gradient error {worst:.1e}");
 }
 
 #[test]

@@ -20,7 +20,13 @@ pub struct ArtificialStress {
 impl ArtificialStress {
     /// Artificial stress with 0 ≤ ε ≤ 1 and exponent n ≥ 1.
     pub fn new(eps: f64, n: i32) -> Result<Self> {
-        in_range("artificial_stress_epsilon", eps, 0.0, 1.0, "must be in [0, 1]")?;
+        in_range(
+            "artificial_stress_epsilon",
+            eps,
+            0.0,
+            1.0,
+            "must be in [0, 1]",
+        )?;
         positive("artificial_stress_exponent", n as f64)?;
         Ok(Self { eps, n })
     }
@@ -48,7 +54,11 @@ impl Effect for ArtificialStress {
         let ra = if pr.major > 0.0 { k * pr.major } else { 0.0 };
         let rb = if pr.minor > 0.0 { k * pr.minor } else { 0.0 };
         let (s, c) = pr.angle.sin_cos();
-        *r = [c * c * ra + s * s * rb, s * s * ra + c * c * rb, s * c * (ra - rb)];
+        *r = [
+            c * c * ra + s * s * rb,
+            s * s * ra + c * c * rb,
+            s * c * (ra - rb),
+        ];
     }
 
     #[inline]

@@ -117,7 +117,12 @@ pub struct RepulsiveBoundary {
 impl RepulsiveBoundary {
     /// Boundary particles along each segment `(a, b)` every `spacing` \[m\], with cut-off
     /// `r0` \[m\] and strength `D` \[m²/s²\].
-    pub fn new(segments: Vec<(Vector, Vector)>, spacing: f64, r0: f64, strength: f64) -> Result<Self> {
+    pub fn new(
+        segments: Vec<(Vector, Vector)>,
+        spacing: f64,
+        r0: f64,
+        strength: f64,
+    ) -> Result<Self> {
         positive("spacing", spacing)?;
         positive("r0", r0)?;
         positive("strength", strength)?;
