@@ -63,6 +63,21 @@ pub enum Error {
         /// Index of the wall in the list given to the builder.
         wall: usize,
     },
+    /// A fissure lies entirely outside the specimen.
+    #[error("fissure {fissure} lies outside the specimen (no particle within the search radius)")]
+    FissureOutsideSpecimen {
+        /// Index of the fissure in the list given to PDSM.
+        fissure: usize,
+    },
+    /// Flagged or cutting fissures were given, but the kernel mask is inactive, so they would
+    /// have no effect.
+    #[error(
+        "{count} pre-existing fissure particle(s) or cut(s) need an active kernel mask (e.g. PairMask)"
+    )]
+    FractureNeedsMask {
+        /// Number of flagged particles plus cutting fissures.
+        count: usize,
+    },
     /// Numerical-health check: a quantity became non-finite during a step.
     #[error("non-finite {quantity} at particle {particle} in step {step}")]
     NonFinite {

@@ -32,15 +32,18 @@ pub mod effects;
 pub mod eos;
 mod error;
 pub mod failure;
+pub mod fissure;
 pub mod kernel;
 pub mod mask;
 pub mod material;
 mod math;
 pub mod neighbour;
+pub mod output;
 pub mod physics;
 pub mod scenarios;
 pub mod setup;
 mod simulation;
+pub mod specimens;
 
 pub use error::{Error, Result};
 
@@ -57,13 +60,14 @@ pub use simulation::{Builder, MAX_COURANT, Simulation, TimeStep};
 pub mod prelude {
     pub use crate::boundary::{Slip, Wall};
     pub use crate::effects::{
-        ArtificialStress, ArtificialViscosity, EnergyEquation, Gravity, PrescribedVelocity,
-        RepulsiveBoundary, Xsph,
+        ArtificialStress, ArtificialViscosity, CrackContact, EnergyEquation, Gravity,
+        PrescribedVelocity, RepulsiveBoundary, Xsph,
     };
     pub use crate::eos::{Linear, MieGruneisen};
     pub use crate::failure::{FailureMode, MohrCoulomb, NoFailure};
+    pub use crate::fissure::{Fissure, Pdsm, PdsmAction};
     pub use crate::kernel::{CubicSpline, WendlandC2};
-    pub use crate::mask::{NoMask, PairMask, RowMask};
+    pub use crate::mask::{NoMask, PairMask, RowMask, StressDegradation};
     pub use crate::neighbour::{BruteForce, CellList};
     pub use crate::{Elastic, Error, Material, Simulation, Specimen, Stress, TimeStep, Vector};
 }

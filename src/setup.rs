@@ -5,6 +5,8 @@
 //! particle represents a volume Δx² (per metre of thickness) and gets mass `ρ Δx²` at build time.
 
 use crate::error::{Error, Result, positive};
+use crate::failure::FailureMode;
+use crate::fissure::Fissure;
 use crate::math::{Stress, Vector};
 
 /// A set of particles before the simulation is built: positions on a lattice of spacing `dx`,
@@ -21,6 +23,10 @@ pub struct Specimen {
     pub(crate) velocity: Vec<Vector>,
     pub(crate) stress: Vec<Stress>,
     pub(crate) material: Vec<u16>,
+    /// Initial failure modes (PDSM `Flag` marks `PreExisting`).
+    pub(crate) mode: Vec<FailureMode>,
+    /// Zero-thickness fissures whose crossing bonds are cut (PDSM `Cut`).
+    pub(crate) cuts: Vec<Fissure>,
     pub(crate) dx: f64,
 }
 
@@ -40,6 +46,8 @@ impl Specimen {
             velocity: vec![Vector::ZERO; n],
             stress: vec![Stress::ZERO; n],
             material: vec![0; n],
+            mode: vec![FailureMode::Intact; n],
+            cuts: Vec::new(),
             dx,
         })
     }
@@ -91,6 +99,52 @@ impl Specimen {
         Self::from_positions(pos, dx)
     }
 
+    /// Simple polygon (vertices in order, either orientation) \[m\], filled at spacing `dx` on a
+    /// lattice aligned with the polygon's bounding box; a lattice point is kept if it lies inside
+    /// (even–odd rule).
+    ///
+    /// ```
+    /// use iksph::{Specimen, Vector};
+    /// let tri = [Vector::ZERO, Vector::new(1.0, 0.0), Vector::new(0.0, 1.0)];
+    /// let s = Specimen::polygon(&tri, 0.01).unwrap();
+    /// assert!((s.len() as f64 * 1e-4 - 0.5).abs() < 0.01);
+    /// ```
+    pub fn polygon(vertices: &[Vector], dx: f64) -> Result<Self> {
+        positive("dx", dx)?;
+        if vertices.len() < 3 {
+            return Err(Error::InvalidParameter {
+                name: "polygon_vertices",
+                value: vertices.len() as f64,
+                reason: "a polygon needs at least 3 vertices",
+            });
+        }
+        if let Some(i) = vertices.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteInput {
+                name: "polygon_vertex",
+                index: i,
+            });
+        }
+        let (lo, hi) = vertices.iter().fold(
+            (
+                Vector::splat(f64::INFINITY),
+                Vector::splat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let nx = ((hi.x - lo.x) / dx).round().max(1.0) as usize;
+        let ny = ((hi.y - lo.y) / dx).round().max(1.0) as usize;
+        let mut pos = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = lo + Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                if point_in_polygon(p, vertices) {
+                    pos.push(p);
+                }
+            }
+        }
+        Self::from_positions(pos, dx)
+    }
+
     /// Concatenate two specimens of the same spacing (e.g. two bodies, or two materials).
     pub fn merge(mut self, other: Specimen) -> Result<Self> {
         if (other.dx - self.dx).abs() > 1e-12 * self.dx {
@@ -104,19 +158,28 @@ impl Specimen {
         self.velocity.extend(other.velocity);
         self.stress.extend(other.stress);
         self.material.extend(other.material);
+        self.mode.extend(other.mode);
+        self.cuts.extend(other.cuts);
         Ok(self)
     }
 
     /// Keep only the particles for which `keep(x)` is true; returns the number removed.
     pub fn retain(&mut self, keep: impl Fn(Vector) -> bool) -> usize {
+        let pos = self.position.clone();
+        self.retain_indexed(|i| keep(pos[i]))
+    }
+
+    /// Keep the particles whose index passes `keep`, preserving order; returns the number removed.
+    pub(crate) fn retain_indexed(&mut self, mut keep: impl FnMut(usize) -> bool) -> usize {
         let before = self.len();
         let mut k = 0;
         for i in 0..before {
-            if keep(self.position[i]) {
+            if keep(i) {
                 self.position.swap(k, i);
                 self.velocity.swap(k, i);
                 self.stress.swap(k, i);
                 self.material.swap(k, i);
+                self.mode.swap(k, i);
                 k += 1;
             }
         }
@@ -124,7 +187,18 @@ impl Specimen {
         self.velocity.truncate(k);
         self.stress.truncate(k);
         self.material.truncate(k);
+        self.mode.truncate(k);
         before - k
+    }
+
+    /// Initial failure modes (all `Intact` unless PDSM flagged particles).
+    pub fn failure_modes(&self) -> &[FailureMode] {
+        &self.mode
+    }
+
+    /// Zero-thickness fissures that cut bonds.
+    pub fn cuts(&self) -> &[Fissure] {
+        &self.cuts
     }
 
     /// Initial velocity field `v(x)` \[m/s\].
@@ -181,4 +255,18 @@ impl Specimen {
             hi + Vector::splat(0.5 * self.dx),
         )
     }
+}
+
+/// Even–odd point-in-polygon test.
+pub fn point_in_polygon(p: Vector, v: &[Vector]) -> bool {
+    let mut inside = false;
+    let mut j = v.len() - 1;
+    for i in 0..v.len() {
+        let (a, b) = (v[i], v[j]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
 }

@@ -30,6 +30,7 @@ use crate::effects::{Effect, PairAcc, PairCtx, ParticleCtx};
 use crate::eos::{EquationOfState, MieGruneisen};
 use crate::error::{Error, Result, in_range};
 use crate::failure::{FailureCriterion, FailureInput, FailureMode, MohrCoulomb, NoFailure};
+use crate::fissure::Fissure;
 use crate::kernel::{CubicSpline, Kernel};
 use crate::mask::{KernelMask, NoMask, PairMask, PairState};
 use crate::material::Material;
@@ -136,6 +137,10 @@ pub struct Simulation<
     grad: Vec<Vector>,
     wslot: Vec<f64>,
     geometry: Vec<WallGeometry>,
+    /// Zero-thickness fissures, and per particle the ones within 2.5 h (CSR; empty without cuts).
+    cuts: Vec<Fissure>,
+    cut_offsets: Vec<u32>,
+    cut_ids: Vec<u32>,
 }
 
 /// Integrated per-particle state (SoA).
@@ -451,7 +456,14 @@ where
             stress.push(s0.deviator());
         }
         let mass: Vec<f64> = density.iter().map(|&r| r * dx * dx).collect();
-        let active_fr = F::ACTIVE || M::ACTIVE;
+        let active_fr = F::ACTIVE || M::ACTIVE || M::DEGRADES;
+        let flagged = sp.mode.iter().filter(|m| m.is_failed()).count();
+        if (flagged > 0 && !(M::ACTIVE || M::DEGRADES)) || (!sp.cuts.is_empty() && !M::ACTIVE) {
+            return Err(Error::FractureNeedsMask {
+                count: flagged + sp.cuts.len(),
+            });
+        }
+        let (cut_offsets, cut_ids) = near_fissures(&sp.position, &sp.cuts, 2.5 * h);
         let st = State {
             position: sp.position.clone(),
             velocity: sp.velocity,
@@ -460,16 +472,15 @@ where
             energy: if X::ENERGY { vec![0.0; n] } else { Vec::new() },
         };
         let fr = Fracture {
-            mode: if active_fr {
-                vec![FailureMode::Intact; n]
-            } else {
-                Vec::new()
-            },
             time: if active_fr {
-                vec![f64::NAN; n]
+                sp.mode
+                    .iter()
+                    .map(|m| if m.is_failed() { 0.0 } else { f64::NAN })
+                    .collect()
             } else {
                 Vec::new()
             },
+            mode: if active_fr { sp.mode } else { Vec::new() },
             history: if F::ACTIVE {
                 vec![F::History::default(); n]
             } else {
@@ -526,6 +537,9 @@ where
             grad: Vec::new(),
             wslot: Vec::new(),
             geometry: Vec::new(),
+            cuts: sp.cuts,
+            cut_offsets,
+            cut_ids,
         };
         sim.update_signal_speed();
         if let TimeStep::Fixed(dt) = sim.time_step {
@@ -563,6 +577,28 @@ fn chunks<T: Send>(
     } else {
         Either::Right(v.par_chunks_mut(CHUNK * per_row))
     }
+}
+
+/// Per particle, the fissures within `radius` of its position (CSR offsets, ids); empty when there
+/// are no fissures.
+fn near_fissures(x: &[Vector], fissures: &[Fissure], radius: f64) -> (Vec<u32>, Vec<u32>) {
+    if fissures.is_empty() {
+        return (Vec::new(), Vec::new());
+    }
+    let mut offsets = Vec::with_capacity(x.len() + 1);
+    let mut ids = Vec::new();
+    offsets.push(0);
+    for &p in x {
+        ids.extend(
+            fissures
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.distance(p) < radius)
+                .map(|(k, _)| k as u32),
+        );
+        offsets.push(ids.len() as u32);
+    }
+    (offsets, ids)
 }
 
 /// Call `f(wall, j, x_ig, r_ig)` for every mirror ghost (of j ∈ {i} ∪ N(i)) within the support
@@ -831,11 +867,24 @@ where
     #[inline]
     fn pair_mask(&self, i: usize, j: usize) -> f64 {
         if M::ACTIVE {
+            let cut = !self.cut_ids.is_empty() && self.bond_cut(i, j);
             self.mask
-                .factor(PairState::new(self.fr.mode[i], self.fr.mode[j]))
+                .factor(PairState::new(self.fr.mode[i], self.fr.mode[j]).with_cut(cut))
         } else {
             1.0
         }
+    }
+
+    /// Does the bond i–j cross a zero-thickness fissure in the reference configuration? Only the
+    /// fissures within 2.5 h of x0_i are tested (a crossing bond is shorter than that).
+    #[inline]
+    fn bond_cut(&self, i: usize, j: usize) -> bool {
+        let ids = &self.cut_ids[self.cut_offsets[i] as usize..self.cut_offsets[i + 1] as usize];
+        if ids.is_empty() {
+            return false;
+        }
+        let (p, q) = (self.de.initial_position[i], self.de.initial_position[j]);
+        ids.iter().any(|&f| self.cuts[f as usize].crosses(p, q))
     }
 
     /// Row i of pair pass 1: kernel correction, velocity gradient, continuity.
@@ -948,7 +997,8 @@ where
 
     #[inline]
     fn particle_ctx(&self, i: usize, t: f64, pressure: f64) -> ParticleCtx {
-        let stress = self.st.stress[i].total(pressure);
+        let (pressure, s) = self.carried(i, pressure);
+        let stress = s.total(pressure);
         ParticleCtx {
             i,
             time: t,
@@ -991,7 +1041,8 @@ where
                     let pt = mat.eos.evaluate(rho, e);
                     p[r] = pt.pressure;
                     c[r] = mat.signal_speed(pt.sound_speed, rho);
-                    let sigma = this.st.stress[i].total(pt.pressure).in_plane();
+                    let (pe, se) = this.carried(i, pt.pressure);
+                    let sigma = se.total(pe).in_plane();
                     pm[r] = sigma * (1.0 / (rho * rho));
                     if X::PREPARE {
                         let ctx = this.particle_ctx(i, t, pt.pressure);
@@ -1003,6 +1054,18 @@ where
         self.de.signal_speed = c;
         self.de.pmat = pm;
         self.de.scratch = sc;
+    }
+
+    /// Pressure and deviatoric stress particle i carries into the pair sums (degraded by the
+    /// fracture coupling when it has failed).
+    #[inline]
+    fn carried(&self, i: usize, pressure: f64) -> (f64, Stress) {
+        if M::DEGRADES {
+            self.mask
+                .degrade(self.fr.mode[i], pressure, self.st.stress[i])
+        } else {
+            (pressure, self.st.stress[i])
+        }
     }
 
     #[inline]
@@ -1040,7 +1103,7 @@ where
         for (k, (&j, &g)) in row.iter().zip(&self.grad[range]).enumerate() {
             let j = j as usize;
             let m = self.pair_mask(i, j);
-            if M::ACTIVE && m == 0.0 {
+            if M::ACTIVE && m == 0.0 && !X::MASKED_PAIRS {
                 continue;
             }
             let g = g * m;
@@ -1065,6 +1128,8 @@ where
                     w_ref: self.w_ref,
                     mask: m,
                     h: self.h,
+                    dx: self.dx,
+                    m_i: mass[i],
                     m_j: mass[j],
                     rho_i: rho[i],
                     rho_j: rho[j],
@@ -1081,7 +1146,7 @@ where
         }
         for_each_ghost(&self.geometry, x, i, row, self.support, |w, j, x_ig, r| {
             let m = self.pair_mask(i, j);
-            if M::ACTIVE && m == 0.0 {
+            if M::ACTIVE && m == 0.0 && !X::MASKED_PAIRS {
                 return;
             }
             let wall = &self.geometry[w];
@@ -1108,6 +1173,8 @@ where
                     w_ref: self.w_ref,
                     mask: m,
                     h: self.h,
+                    dx: self.dx,
+                    m_i: mass[i],
                     m_j: mass[j],
                     rho_i: rho[i],
                     rho_j: rho[j],
@@ -1249,6 +1316,14 @@ where
                     *ft = t;
                 }
             });
+        if M::DEGRADES {
+            // A degraded particle carries no deviatoric stress from the step it failed in on.
+            for ((s, m), &ft) in self.st.stress.iter_mut().zip(&mode).zip(&time) {
+                if m.is_failed() && ft == t {
+                    *s = Stress::ZERO;
+                }
+            }
+        }
         self.fr.mode = mode;
         self.fr.time = time;
         self.fr.history = hist;
@@ -1410,7 +1485,13 @@ where
     }
     /// Total stress σ = −pI + S of particle i (tension-positive) \[Pa\].
     pub fn stress(&self, i: usize) -> Stress {
-        self.st.stress[i].total(self.pressure(i))
+        let p = self.pressure(i);
+        if M::DEGRADES {
+            let (p, s) = self.mask.degrade(self.fr.mode[i], p, self.st.stress[i]);
+            s.total(p)
+        } else {
+            self.st.stress[i].total(p)
+        }
     }
     /// Total linear momentum Σ m v \[kg m/s per m\] (summed in index order).
     pub fn linear_momentum(&self) -> Vector {
@@ -1419,6 +1500,20 @@ where
             .iter()
             .zip(&self.de.mass)
             .fold(Vector::ZERO, |p, (&v, &m)| p + v * m)
+    }
+    /// Net internal force `Σ_i m_i a_i − Σ_walls (ghost forces)` of the last force evaluation
+    /// \[N/m\]: zero to round-off when every pair term is antisymmetric (any symmetric mask,
+    /// stress degradation), non-zero for the paper's row mask (PHYSICS.md B.3). Body forces from
+    /// effect `finish` hooks (gravity, Type I walls) are included.
+    pub fn net_internal_force(&self) -> Vector {
+        let total = self
+            .ra
+            .acceleration
+            .iter()
+            .zip(&self.de.mass)
+            .fold(Vector::ZERO, |f, (&a, &m)| f + a * m);
+        let walls = self.ra.wall_force.iter().fold(Vector::ZERO, |f, &w| f + w);
+        total - walls
     }
     /// Kinetic energy Σ ½ m |v|² \[J per m\].
     pub fn kinetic_energy(&self) -> f64 {

@@ -6,11 +6,12 @@ use crate::math::Vector;
 use rayon::prelude::*;
 
 /// Uniform gravity with an optional linear overload ramp (PHYSICS.md E):
-/// `g_eff(t) = g (1 + λ t)`, so the overload factor is `F_o(t) = 1 + λ t`.
-/// Units: g \[m/s²\], λ \[1/s\].
+/// `g_eff(t) = g (F0 + λ t)`, so the overload factor is `F_o(t) = F0 + λ t` (F0 = 1 for
+/// [`Gravity::new`], 0 for [`Gravity::ramped`]). Units: g \[m/s²\], λ \[1/s\].
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Gravity {
     g: Vector,
+    base: f64,
     ramp_rate: f64,
 }
 
@@ -23,16 +24,28 @@ impl Gravity {
                 index: 0,
             });
         }
-        Ok(Self { g, ramp_rate: 0.0 })
+        Ok(Self {
+            g,
+            base: 1.0,
+            ramp_rate: 0.0,
+        })
+    }
+    /// Gravity switched on gradually from zero: `F_o(t) = λ t` (quasi-static loading and
+    /// overloading in one ramp, without the dynamic overshoot of a sudden 1 g).
+    pub fn ramped(g: Vector, ramp_rate: f64) -> Result<Self> {
+        let mut s = Self::new(g)?;
+        s.base = 0.0;
+        s.ramp_rate = positive("overload_rate", ramp_rate)?;
+        Ok(s)
     }
     /// Gravity overloaded at rate λ ≥ 0 \[1/s\]: `g_eff(t) = g (1 + λ t)`.
     pub fn with_overload_rate(mut self, ramp_rate: f64) -> Result<Self> {
         self.ramp_rate = non_negative("overload_rate", ramp_rate)?;
         Ok(self)
     }
-    /// Overload factor `1 + λ t` at time t.
+    /// Overload factor `F0 + λ t` at time t.
     pub fn overload_factor(&self, t: f64) -> f64 {
-        1.0 + self.ramp_rate * t
+        self.base + self.ramp_rate * t
     }
 }
 
@@ -194,5 +207,50 @@ impl<F: Fn(f64, Vector) -> Option<Vector> + Send + Sync> Effect for PrescribedVe
                 *v = u;
             }
         });
+    }
+}
+
+/// Compression-only contact across cut or failed pairs (PHYSICS.md B.3): where the mask factor of
+/// a pair is below 1 and the particles are closer than `r0 = Δx`, a repulsive pair force
+///
+/// `m_i a_ij = κ ρ̄ c̄² ((r0 − r)/r0) Δx · x̂_ij`   (per metre of thickness)
+///
+/// acts, i.e. a contact stress `κ ρ̄ c̄² δ/r0` (of the order of the material's P-wave modulus for
+/// κ = 1) over the particle face Δx. It is antisymmetric (momentum is conserved), transmits no
+/// tension, and lets closed cracks and crushed zones under the pair mask carry compressive load.
+/// There is no friction. Units: κ dimensionless.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CrackContact {
+    stiffness: f64,
+}
+
+impl CrackContact {
+    /// Contact with relative stiffness κ > 0 (1 ≈ the intact material's P-wave modulus).
+    pub fn new(stiffness: f64) -> Result<Self> {
+        Ok(Self {
+            stiffness: positive("contact_stiffness", stiffness)?,
+        })
+    }
+}
+
+impl Default for CrackContact {
+    fn default() -> Self {
+        Self { stiffness: 1.0 }
+    }
+}
+
+impl Effect for CrackContact {
+    type Scratch = ();
+    const PAIR: bool = true;
+    const MASKED_PAIRS: bool = true;
+    #[inline]
+    fn pair(&self, c: &PairCtx, _: &(), _: &(), acc: &mut PairAcc) {
+        let r0 = c.dx;
+        if c.mask < 1.0 && c.r_ij < r0 && c.r_ij > 0.0 {
+            let rho = 0.5 * (c.rho_i + c.rho_j);
+            let cs = 0.5 * (c.c_i + c.c_j);
+            let force = self.stiffness * rho * cs * cs * (r0 - c.r_ij) / r0 * c.dx * (1.0 - c.mask);
+            acc.accel += c.x_ij * (force / (c.r_ij * c.m_i));
+        }
     }
 }

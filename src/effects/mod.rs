@@ -16,13 +16,16 @@
 //! | [`Xsph`] | `pair` (position smoothing) |
 //! | [`RepulsiveBoundary`] | `finish` (Type I virtual particles, paper Eq. 12) |
 //! | [`PrescribedVelocity`] | `constrain` |
+//! | [`CrackContact`] | `pair` on masked pairs (compression-only contact across cracks) |
 
 mod artificial_stress;
 mod basic;
 mod viscosity;
 
 pub use artificial_stress::ArtificialStress;
-pub use basic::{EnergyEquation, Gravity, PrescribedVelocity, RepulsiveBoundary, Xsph};
+pub use basic::{
+    CrackContact, EnergyEquation, Gravity, PrescribedVelocity, RepulsiveBoundary, Xsph,
+};
 pub use viscosity::ArtificialViscosity;
 
 use crate::math::{Principal, Stress, Vector};
@@ -51,6 +54,10 @@ pub struct PairCtx {
     pub mask: f64,
     /// Smoothing length h \[m\].
     pub h: f64,
+    /// Initial particle spacing Δx \[m\].
+    pub dx: f64,
+    /// Mass of i \[kg per m thickness\].
+    pub m_i: f64,
     /// Mass of j \[kg per m thickness\].
     pub m_j: f64,
     /// Density of i \[kg/m³\].
@@ -136,6 +143,9 @@ pub trait Effect: Send + Sync {
     const XSPH: bool = false;
     /// `pair` reads W_ij (the solver then evaluates the kernel value per pair).
     const NEEDS_W: bool = false;
+    /// `pair` is also called for pairs whose mask factor is 0 (e.g. crack contact); otherwise
+    /// fully masked pairs are skipped.
+    const MASKED_PAIRS: bool = false;
 
     /// Fill the scratch of particle i.
     #[inline]
@@ -177,6 +187,7 @@ macro_rules! tuple_effect {
             const ENERGY: bool = false $(|| $t::ENERGY)+;
             const XSPH: bool = false $(|| $t::XSPH)+;
             const NEEDS_W: bool = false $(|| $t::NEEDS_W)+;
+            const MASKED_PAIRS: bool = false $(|| $t::MASKED_PAIRS)+;
             #[inline]
             fn prepare(&self, p: &ParticleCtx, s: &mut Self::Scratch) {
                 $(if $t::PREPARE { self.$idx.prepare(p, &mut s.$idx); })+

@@ -1,0 +1,29 @@
+//! Paper specimen (1): single inclined flaw under uniaxial compression (IKSPH, IJMST 2021,
+//! Fig. 4–5).
+//!
+//! Geometry 50 × 100 mm, default Δx = 0.625 mm (80 × 160 lattice, 12 800 particles before PDSM;
+//! the paper used 12 675), h = 1.2 Δx; one 15 mm flaw at 45° through the centre, opened by PDSM
+//! deletion with r_d = h (aperture ≈ 1.5 mm). Material: ρ 2600, E 17 GPa, ν 0.14; Mohr–Coulomb
+//! c 5.95 MPa, φ 40°, σ_t 2 MPa; Mie–Grüneisen C0 = √(K/ρ0). Frictionless rigid platens close at
+//! 75 mm/s (paper: 5 mm/s), i.e. ≈ 50 P-wave transits to the intact peak strain; the summary
+//! reports E_kin/E_strain to show the run stays quasi-static. Runs to 0.2 % strain or until the
+//! stress falls below 60 % of the peak.
+//!
+//! Expect: tensile wing cracks from the flaw tips that turn parallel to the load; peak well below
+//! the intact 25.5 MPa.
+//!
+//! Flags: `--dx 1.25e-3` runs 4× fewer particles and 2× fewer steps (≈ 8× faster, coarser
+//! cracks); `--rate <m/s>` sets the platen closing speed (cost ∝ 1/rate); `--coupling pair|row`
+//! swaps the fracture coupling (default `degrade`); `--out <dir>` (default `out/single_flaw`).
+//!
+//! Run: `cargo run --release --example single_flaw`
+mod common;
+
+fn main() {
+    common::compression(
+        "single_flaw",
+        "single flaw",
+        0.625e-3,
+        iksph::specimens::Compression::single_flaw,
+    );
+}
