@@ -5,9 +5,9 @@
 //! the paper used 12 675), h = 1.2 Δx; one 15 mm flaw at 45° through the centre, opened by PDSM
 //! deletion with r_d = h (aperture ≈ 1.5 mm). Material: ρ 2600, E 17 GPa, ν 0.14; Mohr–Coulomb
 //! c 5.95 MPa, φ 40°, σ_t 2 MPa; Mie–Grüneisen C0 = √(K/ρ0). Frictionless rigid platens close at
-//! 75 mm/s (paper: 5 mm/s), i.e. ≈ 50 P-wave transits to the intact peak strain; the summary
-//! reports E_kin/E_strain to show the run stays quasi-static. Runs to 0.2 % strain or until the
-//! stress falls below 60 % of the peak.
+//! 25 mm/s (paper: 5 mm/s), i.e. ≈ 50 P-wave transits to the peak; the summary reports
+//! E_kin/E_strain to show the run stays quasi-static. Runs to 0.2 % strain or until the stress
+//! falls below 60 % of the peak.
 //!
 //! Expect: tensile wing cracks from the flaw tips that turn parallel to the load; peak well below
 //! the intact 25.5 MPa.

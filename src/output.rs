@@ -185,19 +185,34 @@ pub fn diverging(t: f64) -> Rgb {
     }
 }
 
+/// The window and scale of a particle map.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct MapView {
+    /// Lower-left corner of the window \[m\].
+    pub lo: Vector,
+    /// Upper-right corner of the window \[m\].
+    pub hi: Vector,
+    /// Image width in pixels (the height follows the window's aspect ratio).
+    pub width_px: usize,
+    /// Particle spacing \[m\]: each particle is drawn as a square of this size.
+    pub dx: f64,
+}
+
 /// A particle map: each particle drawn as a square of its spacing, coloured by `colour(i)`, in
-/// the window `[lo, hi]` (m), `px_per_m` pixels per metre, with a title and an optional legend
-/// of (colour, label) pairs.
+/// the window of `view`, with a title and an optional legend of (colour, label) pairs.
 pub fn particle_map(
     positions: &[Vector],
-    dx: f64,
-    lo: Vector,
-    hi: Vector,
-    width_px: usize,
+    view: &MapView,
     title: &str,
     legend: &[(Rgb, String)],
     colour: impl Fn(usize) -> Rgb,
 ) -> Canvas {
+    let MapView {
+        lo,
+        hi,
+        width_px,
+        dx,
+    } = *view;
     let margin = 10i64;
     let header = 28i64;
     let legend_h = if legend.is_empty() {
@@ -209,7 +224,12 @@ pub fn particle_map(
     let scale = plot_w as f64 / (hi.x - lo.x);
     let plot_h = ((hi.y - lo.y) * scale).ceil() as i64;
     let mut c = Canvas::new(width_px, (plot_h + header + legend_h + 2 * margin) as usize);
-    c.text(margin, 8, title, 2, [0, 0, 0]);
+    let ts = if Canvas::text_width(title, 2) <= width_px as i64 - 2 * margin {
+        2
+    } else {
+        1
+    };
+    c.text(margin, 8, title, ts, [0, 0, 0]);
     let half = ((0.5 * dx * scale).ceil() as i64).max(1);
     let to_px = |p: Vector| {
         (

@@ -21,9 +21,11 @@
 //!
 //! **Loading rate.** The paper loads at 5 mm/s with dt = 1e-8 s (2.9 × 10⁶ steps to peak). The
 //! defaults here use a CFL-limited step (Courant 0.3, ≈ 9× the paper's dt) and a platen closing
-//! speed of 0.75 H per second (75 mm/s for H = 100 mm), so that the intact peak strain (1.47e-3)
-//! is reached after ≈ 50 P-wave transit times; the run reports E_kin/E_strain to show that it
-//! stays quasi-static (PHYSICS.md F: ≳ 50 transits is usually fine).
+//! speed per specimen chosen so that its peak is reached after ≈ 40–50 P-wave transit times:
+//! 0.75 H/s for the intact specimen (peak strain 1.47e-3), 0.25 H/s for specimen (1), 0.15 H/s
+//! and 0.08 H/s for specimens (2) and (3), whose peaks come at ≈ 0.035 % strain. The run
+//! reports E_kin/E_strain to show how quasi-static it stayed (PHYSICS.md F: ≳ 50 transits is
+//! usually fine).
 
 use crate::boundary::{Slip, Wall};
 use crate::effects::{ArtificialViscosity, CrackContact, Effect, Gravity};
@@ -115,8 +117,10 @@ impl Compression {
     }
 
     /// Specimen (1), paper Fig. 4–5: 50 × 100 mm, one 15 mm flaw at 45° through the centre.
+    /// Platens close at 0.25 H/s (≈ 50 transits to its peak near 0.05 % strain).
     pub fn single_flaw(dx: f64) -> Self {
         let mut s = Self::base("single_flaw", 0.05, 0.1, dx);
+        s.platen_speed = 0.25 * s.height;
         s.fissures = vec![
             Fissure::centred(Vector::new(0.025, 0.05), 0.015, 45f64.to_radians()).expect("valid"),
         ];
@@ -126,8 +130,10 @@ impl Compression {
     /// Specimen (2), paper Fig. 6–7 (Bobet & Einstein 1998 geometry): 76.2 × 152.4 mm, two
     /// 12.7 mm flaws at 45°, stepped: the inner tips are 12.7 mm apart on a vertical ligament
     /// (bridging angle 90°; our reconstruction, the paper gives no ligament).
+    /// Platens close at 0.15 H/s (≈ 40 transits to its peak near 0.035 % strain).
     pub fn two_flaws(dx: f64) -> Self {
         let mut s = Self::base("two_flaws", 0.0762, 0.1524, dx);
+        s.platen_speed = 0.15 * s.height;
         let (a, lig) = (0.0127, 0.0127);
         let d = Vector::from_angle(45f64.to_radians()) * (0.5 * a);
         let c = Vector::new(0.0381, 0.0762);
@@ -144,8 +150,10 @@ impl Compression {
     /// Specimen (3), paper Fig. 8–9: 150 × 300 mm, 15 flaws of L = 40 mm at 45° in an echelon
     /// array of 3 columns (transverse spacing C = 45 mm) × 5 rows (longitudinal spacing
     /// S = 40 mm), centred (PHYSICS.md C6: our reading of the figure).
+    /// Platens close at 0.08 H/s (≈ 40 transits to its peak near 0.035 % strain).
     pub fn flaw_array(dx: f64) -> Self {
         let mut s = Self::base("flaw_array", 0.15, 0.3, dx);
+        s.platen_speed = 0.08 * s.height;
         let (c, sp) = (0.045, 0.04);
         for row in 0..5 {
             for col in 0..3 {
@@ -775,7 +783,7 @@ pub fn write_report(
     extra: serde_json::Map<String, serde_json::Value>,
 ) -> std::io::Result<Vec<std::path::PathBuf>> {
     use crate::output::{
-        Axis, Series, diverging, mode_colour, particle_map, plot, write_atomic, write_csv,
+        Axis, MapView, Series, diverging, mode_colour, particle_map, plot, write_atomic, write_csv,
     };
     std::fs::create_dir_all(dir)?;
     let mut written = Vec::new();
@@ -877,6 +885,12 @@ pub fn write_report(
     lo -= Vector::splat(dx);
     hi += Vector::splat(dx);
     let width_px = if hi.x - lo.x > hi.y - lo.y { 900 } else { 500 };
+    let view = MapView {
+        lo,
+        hi,
+        width_px,
+        dx,
+    };
     let legend = |s: &Snapshot| {
         let (t, sh) = failure_counts(Some(&s.modes));
         vec![
@@ -892,7 +906,7 @@ pub fn write_report(
             s.sample.strain * labels.x_scale,
             s.sample.stress * labels.y_scale
         );
-        let img = particle_map(&s.positions, dx, lo, hi, width_px, &name, &legend(s), |i| {
+        let img = particle_map(&s.positions, &view, &name, &legend(s), |i| {
             mode_colour(s.modes[i])
         });
         let p = dir.join(format!(
@@ -919,10 +933,7 @@ pub fn write_report(
         ];
         let img = particle_map(
             &s.positions,
-            dx,
-            lo,
-            hi,
-            width_px,
+            &view,
             &format!("{title}: max principal stress at {}", s.label),
             &legend,
             |i| diverging(s.sigma_max[i] / scale),
