@@ -3,7 +3,7 @@
 //! reconstruction of PHYSICS.md E: a 30 m high, 60° slope on a 10 m base, 20 m benches (57.3 m
 //! wide); joint set J1 dipping 35° out of the face (trace 6 m, bridges 3 m, spacing 5 m, rows
 //! staggered), opened by PDSM. Rock: ρ 2600, E 17 GPa, ν 0.14, c 6 MPa, φ 40°, σ_t 0.3 MPa.
-//! Default Δx = 0.35 m (≈ 11 k particles). Bottom fixed, sides on rollers; gravity ramps from zero,
+//! Default Δx = 0.35 m (≈ 11 k particles). Base and sides on rollers; gravity ramps from zero,
 //! F_o = λ t with λ = 10 /s (one unit of overload every ≈ 4.6 wave transits across the slope).
 //!
 //! Reports the overload factor F_o at the first failure and at mobilisation (largest displacement

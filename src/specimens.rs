@@ -621,8 +621,9 @@ pub type SlopeSim = RockSim<DefaultCoupling, (ArtificialViscosity, CrackContact,
 /// geometry, PHYSICS.md E): base layer 10 m, slope height 30 m at 60°, crest and toe benches
 /// 20 m (57.3 m wide); joint set J1 dipping 35° out of the face, trace 6 m, rock bridges 3 m,
 /// normal spacing 5 m, rows staggered by half a period, starting 2 m behind the face; joints
-/// opened by PDSM deletion (r_d = h). Bottom fixed (no slip), sides on rollers; gravity ramped
-/// from zero, `g_eff = g λ t`, so the overload factor is `F_o = λ t`.
+/// opened by PDSM deletion (r_d = h). Bottom and sides on rollers (frictionless mirror walls; a
+/// no-slip base produced spurious tensile failures along the base row at F_o ≈ 0.3, so it is not
+/// used); gravity ramped from zero, `g_eff = g λ t`, so the overload factor is `F_o = λ t`.
 #[derive(Clone, Debug)]
 pub struct Slope {
     /// Particle spacing \[m\].
@@ -660,7 +661,8 @@ impl Slope {
         let dip = 35f64.to_radians();
         // Direction down-dip, out of the face (towards −x).
         let t = Vector::new(-dip.cos(), -dip.sin());
-        let n = Vector::new(-t.y, t.x);
+        // Rows are offset up and towards the face, so that each daylights on the face.
+        let n = Vector::new(t.y, -t.x);
         let (trace, bridge, spacing) = (6.0, 3.0, 5.0);
         let period = trace + bridge;
         // Face from toe (20, 10) to crest edge (20 + run, 40); joints start 2 m behind it.
@@ -677,7 +679,13 @@ impl Slope {
             while s < 80.0 {
                 let a = base + t * s;
                 let b = a + t * trace;
-                if inside(a) && inside(b) && behind(a) && behind(b) && (a.x < 20.0 + run + 12.0) {
+                if inside(a)
+                    && inside(b)
+                    && behind(a)
+                    && behind(b)
+                    && a.x.max(b.x) < 52.0
+                    && a.y.max(b.y) < 39.0
+                {
                     out.push(Fissure { a, b });
                 }
                 s += period;
@@ -719,7 +727,7 @@ impl Slope {
             .material(Material::elastic(self.rock).with_failure(self.strength))
             .mask(StressDegradation)
             .smoothing_ratio(H_OVER_DX)
-            .wall(Wall::new(lo, Vector::Y, Slip::NoSlip))
+            .wall(Wall::new(lo, Vector::Y, Slip::Free))
             .wall(Wall::new(lo, Vector::X, Slip::Free))
             .wall(Wall::new(hi, -Vector::X, Slip::Free))
             .effects((
