@@ -151,7 +151,7 @@ impl NeighbourSearch for CellList {
         };
         self.counts.clear();
         self.counts.resize(n, 0);
-        let min = if n < 4096 { usize::MAX } else { 1024 };
+        let min = if n < 1024 { usize::MAX } else { 512 };
         self.counts
             .par_iter_mut()
             .with_min_len(min)
@@ -168,7 +168,7 @@ impl NeighbourSearch for CellList {
             out.offsets.push(total);
         }
         out.indices.resize(total as usize, 0);
-        let grain = if n < 4096 { usize::MAX } else { 256 };
+        let grain = if n < 1024 { usize::MAX } else { 256 };
         for_each_row_mut(
             &mut out.indices,
             &out.offsets,

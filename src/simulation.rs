@@ -46,7 +46,7 @@ pub const MAX_COURANT: f64 = 0.5;
 /// Rows per parallel task.
 const CHUNK: usize = 256;
 /// Below this many particles every pass runs on the calling worker thread.
-pub(crate) const SERIAL_BELOW: usize = 4096;
+pub(crate) const SERIAL_BELOW: usize = 1024;
 
 /// How the time step is chosen.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -78,6 +78,7 @@ pub struct Builder<K, E, F, N, M, X> {
     walls: Vec<Wall>,
     correction: bool,
     domain: Option<(Vector, Vector)>,
+    skin_over_h: f64,
 }
 
 /// The IKSPH solver: a 2-D plane-strain updated-Lagrangian SPH simulation of elastic–brittle
@@ -137,6 +138,10 @@ pub struct Simulation<
     grad: Vec<Vector>,
     wslot: Vec<f64>,
     geometry: Vec<WallGeometry>,
+    /// Verlet skin \[m\] and the positions at the last neighbour build.
+    skin: f64,
+    x_build: Vec<Vector>,
+    rebuilds: u64,
     /// Zero-thickness fissures, and per particle the ones within 2.5 h (CSR; empty without cuts).
     cuts: Vec<Fissure>,
     cut_offsets: Vec<u32>,
@@ -207,6 +212,7 @@ impl Simulation {
             walls: Vec::new(),
             correction: false,
             domain: None,
+            skin_over_h: 0.1,
         }
     }
 }
@@ -234,6 +240,7 @@ where
             walls: self.walls,
             correction: self.correction,
             domain: self.domain,
+            skin_over_h: self.skin_over_h,
         }
     }
     /// Use another neighbour search.
@@ -250,6 +257,7 @@ where
             walls: self.walls,
             correction: self.correction,
             domain: self.domain,
+            skin_over_h: self.skin_over_h,
         }
     }
     /// Use another kernel mask (fracture coupling).
@@ -266,6 +274,7 @@ where
             walls: self.walls,
             correction: self.correction,
             domain: self.domain,
+            skin_over_h: self.skin_over_h,
         }
     }
     /// Set the optional effects (a tuple, e.g. `(ArtificialViscosity::new(1.0, 1.0)?, Gravity::new(g)?)`).
@@ -282,6 +291,7 @@ where
             walls: self.walls,
             correction: self.correction,
             domain: self.domain,
+            skin_over_h: self.skin_over_h,
         }
     }
     /// Use a single material (id 0) for every particle.
@@ -308,6 +318,7 @@ where
             walls: self.walls,
             correction: self.correction,
             domain: self.domain,
+            skin_over_h: self.skin_over_h,
         }
     }
     /// Smoothing length as a multiple of the particle spacing, `h = ratio · Δx`, in \[1, 2\]
@@ -330,6 +341,13 @@ where
     /// get exact gradients, also at free surfaces. Off by default.
     pub fn gradient_correction(mut self, on: bool) -> Self {
         self.correction = on;
+        self
+    }
+    /// Verlet skin as a multiple of h (default 0.1): the neighbour list is built with radius
+    /// `2h + skin` and reused until twice the largest displacement exceeds the skin; 0 rebuilds
+    /// every step. Results do not depend on it beyond round-off (the order of the sums changes).
+    pub fn verlet_skin(mut self, skin_over_h: f64) -> Self {
+        self.skin_over_h = skin_over_h;
         self
     }
     /// Domain outside which a particle counts as a runaway (default: the specimen's bounding box
@@ -537,6 +555,9 @@ where
             grad: Vec::new(),
             wslot: Vec::new(),
             geometry: Vec::new(),
+            skin: self.skin_over_h * h,
+            x_build: Vec::new(),
+            rebuilds: 0,
             cuts: sp.cuts,
             cut_offsets,
             cut_ids,
@@ -676,8 +697,7 @@ where
         let t = self.time;
         // Forces at t_n from x^n, ρ^n, S^n (velocities of the effects: v^{n-1/2}).
         self.set_geometry(t);
-        self.search
-            .build(&self.st.position, self.support, &mut self.nl);
+        self.update_neighbours();
         self.kernel_pass();
         self.pass_particles(t);
         self.pass_momentum(t);
@@ -722,6 +742,30 @@ where
             },
             e => e,
         })
+    }
+
+    /// Rebuild the neighbour list with radius `support + skin` when a particle may have moved
+    /// into another's support since the last build (Verlet list: when twice the largest
+    /// displacement exceeds the skin). Pairs in the skin have W = ∇W = 0 and contribute nothing.
+    fn update_neighbours(&mut self) {
+        let stale = self.nl.is_empty()
+            || self.skin == 0.0
+            || 2.0
+                * self
+                    .st
+                    .position
+                    .par_iter()
+                    .with_min_len(self.min_elems())
+                    .zip(&self.x_build)
+                    .map(|(p, q)| (*p - *q).length())
+                    .reduce(|| 0.0, f64::max)
+                > self.skin;
+        if stale {
+            self.search
+                .build(&self.st.position, self.support + self.skin, &mut self.nl);
+            self.x_build.clone_from(&self.st.position);
+            self.rebuilds += 1;
+        }
     }
 
     fn set_geometry(&mut self, t: f64) {
@@ -912,7 +956,7 @@ where
             mom += outer(g, -x_ij) * vol;
             lraw -= vg * vol;
             craw += vg * m_j;
-            count += 1;
+            count += usize::from(g != Vector::ZERO);
         };
         let range = self.nl.range(i);
         let row = &self.nl.indices[range.clone()];
@@ -1473,9 +1517,13 @@ where
     pub fn walls(&self) -> &[Wall] {
         &self.walls
     }
-    /// The current neighbour list (of the last rate evaluation).
+    /// The current neighbour list (radius 2h + skin; built at the last rebuild).
     pub fn neighbour_list(&self) -> &NeighbourList {
         &self.nl
+    }
+    /// Number of neighbour-list builds so far.
+    pub fn neighbour_rebuilds(&self) -> u64 {
+        self.rebuilds
     }
     /// Pressure of particle i from its current density (and energy) \[Pa\].
     pub fn pressure(&self, i: usize) -> f64 {
