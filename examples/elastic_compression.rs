@@ -13,7 +13,7 @@
 //!
 //! Run: `cargo run --release --example elastic_compression`
 use iksph::prelude::*;
-use iksph::scenarios::{axial_stress_strain, compression_platens};
+use iksph::scenarios::{axial_stress_strain, compression_platens, least_squares_slope, x_extent};
 use std::io::Write;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -64,21 +64,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = out.join("stress_strain.csv");
     let mut csv = std::io::BufWriter::new(std::fs::File::create(&path)?);
     writeln!(csv, "time_s,axial_strain,axial_stress_pa,lateral_strain")?;
-    let width = |x: &[Vector]| {
-        let (a, b) = x
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p.x), b.max(p.x))
-            });
-        b - a
-    };
-    let w0 = width(sim.positions());
+    let w0 = x_extent(sim.positions());
     let (mut sig, mut lat) = (Vec::new(), Vec::new());
     let wall_clock = std::time::Instant::now();
     while sim.time() < t_load {
         sim.run_steps(25)?;
         let (stress, strain) = axial_stress_strain(sim.walls(), w, h);
-        let lateral = (width(sim.positions()) - w0) / w0;
+        let lateral = (x_extent(sim.positions()) - w0) / w0;
         writeln!(
             csv,
             "{:.6e},{:.6e},{:.6e},{:.6e}",
@@ -95,8 +87,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     csv.flush()?;
 
     // Least-squares slopes after the ramp.
-    let modulus = slope(&sig);
-    let ratio = slope(&lat);
+    let modulus = least_squares_slope(&sig);
+    let ratio = least_squares_slope(&lat);
     let e_ref = rock.plane_strain_modulus();
     let r_ref = -rock.poisson_ratio() / (1.0 - rock.poisson_ratio());
     println!(
@@ -121,15 +113,4 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         path.display()
     );
     Ok(())
-}
-
-fn slope(points: &[(f64, f64)]) -> f64 {
-    let n = points.len() as f64;
-    let (mx, my) = points
-        .iter()
-        .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
-    let (num, den) = points.iter().fold((0.0, 0.0), |(a, b), p| {
-        (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2))
-    });
-    num / den
 }

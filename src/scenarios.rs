@@ -34,3 +34,30 @@ pub fn axial_stress_strain(walls: &[Wall], width: f64, height: f64) -> (f64, f64
     let closure = b.displacement().y - t.displacement().y;
     (force / width, closure / height)
 }
+
+/// Extent of the particle centres along x \[m\] (for the lateral strain of a compressed block).
+pub fn x_extent(positions: &[Vector]) -> f64 {
+    let (lo, hi) = positions
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.x), b.max(p.x))
+        });
+    hi - lo
+}
+
+/// Least-squares slope of y against x over the points (x, y); NaN for fewer than two distinct x.
+///
+/// ```
+/// let pts = [(0.0, 1.0), (1.0, 3.0), (2.0, 5.0)];
+/// assert_eq!(iksph::scenarios::least_squares_slope(&pts), 2.0);
+/// ```
+pub fn least_squares_slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let (num, den) = points.iter().fold((0.0, 0.0), |(a, b), p| {
+        (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2))
+    });
+    num / den
+}

@@ -30,7 +30,7 @@
 use crate::boundary::{Slip, Wall};
 use crate::effects::{ArtificialViscosity, CrackContact, Effect, Gravity};
 use crate::eos::{EquationOfState, MieGruneisen};
-use crate::error::{Result, positive};
+use crate::error::Result;
 use crate::failure::{FailureCriterion, FailureMode, MohrCoulomb};
 use crate::fissure::{Fissure, Pdsm, PdsmReport};
 use crate::kernel::{CubicSpline, Kernel};
@@ -193,27 +193,44 @@ impl Compression {
 
     /// Build the simulation with another fracture coupling.
     pub fn build_with_mask<M: KernelMask>(&self, mask: M) -> Result<(RockSim<M>, PdsmReport)> {
-        positive("platen_speed", self.platen_speed)?;
         let (specimen, report) = self.specimen()?;
-        let [bottom, top] = crate::scenarios::compression_platens(
-            &specimen,
+        let sim = platen_sim(
+            specimen,
+            self.rock,
+            self.strength,
+            mask,
             self.platen_speed,
             5.0 * self.transit_time(),
+            self.viscosity,
         )?;
-        let material = Material::elastic(self.rock).with_failure(self.strength);
-        let sim = Simulation::builder(specimen)
-            .material(material)
-            .mask(mask)
-            .smoothing_ratio(H_OVER_DX)
-            .wall(bottom)
-            .wall(top)
-            .effects((
-                ArtificialViscosity::new(self.viscosity.0, self.viscosity.1)?,
-                CrackContact::default(),
-            ))
-            .build()?;
         Ok((sim, report))
     }
+}
+
+/// A specimen between two frictionless rigid platens (its bottom and top faces), closing at
+/// `speed` \[m/s\] after a ramp of `ramp` \[s\], with the specimens' numerics: cubic spline,
+/// h = 1.2 Δx, Mie–Grüneisen, `strength`, the coupling `mask`, viscosity (α, β) and crack contact.
+fn platen_sim<M: KernelMask>(
+    specimen: Specimen,
+    rock: Elastic,
+    strength: MohrCoulomb,
+    mask: M,
+    speed: f64,
+    ramp: f64,
+    viscosity: (f64, f64),
+) -> Result<RockSim<M>> {
+    let [bottom, top] = crate::scenarios::compression_platens(&specimen, speed, ramp)?;
+    Simulation::builder(specimen)
+        .material(Material::elastic(rock).with_failure(strength))
+        .mask(mask)
+        .smoothing_ratio(H_OVER_DX)
+        .wall(bottom)
+        .wall(top)
+        .effects((
+            ArtificialViscosity::new(viscosity.0, viscosity.1)?,
+            CrackContact::default(),
+        ))
+        .build()
 }
 
 /// One sample of a loading run.
@@ -540,28 +557,15 @@ impl Brazilian {
     }
     /// Build the simulation with another fracture coupling.
     pub fn build_with_mask<M: KernelMask>(&self, mask: M) -> Result<RockSim<M>> {
-        positive("platen_speed", self.platen_speed)?;
-        let s = self.specimen()?;
-        let (lo, hi) = s.bounds();
-        let half = 0.5 * self.platen_speed;
-        let ramp = 5.0 * self.transit_time();
-        let bottom = Wall::new(lo, Vector::Y, Slip::Free)
-            .moving(Vector::new(0.0, half))
-            .with_ramp(ramp)?;
-        let top = Wall::new(hi, -Vector::Y, Slip::Free)
-            .moving(Vector::new(0.0, -half))
-            .with_ramp(ramp)?;
-        Simulation::builder(s)
-            .material(Material::elastic(self.rock).with_failure(self.strength))
-            .mask(mask)
-            .smoothing_ratio(H_OVER_DX)
-            .wall(bottom)
-            .wall(top)
-            .effects((
-                ArtificialViscosity::new(self.viscosity.0, self.viscosity.1)?,
-                CrackContact::default(),
-            ))
-            .build()
+        platen_sim(
+            self.specimen()?,
+            self.rock,
+            self.strength,
+            mask,
+            self.platen_speed,
+            5.0 * self.transit_time(),
+            self.viscosity,
+        )
     }
     /// Run: `strain` = platen closure / D, `stress` = load per thickness P' \[N/m\].
     pub fn run<M: KernelMask>(
@@ -575,10 +579,9 @@ impl Brazilian {
             sim,
             opts,
             |s| {
-                let w = s.walls();
-                let load = 0.5 * (w[1].reaction().y - w[0].reaction().y);
-                let closure = w[0].displacement().y - w[1].displacement().y;
-                (closure / d, load)
+                // Unit width: the "stress" is the load per thickness.
+                let (load, strain) = crate::scenarios::axial_stress_strain(s.walls(), 1.0, d);
+                (strain, load)
             },
             observe,
         )

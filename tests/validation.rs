@@ -2,7 +2,7 @@
 
 mod common;
 use iksph::prelude::*;
-use iksph::scenarios::{axial_stress_strain, compression_platens};
+use iksph::scenarios::{axial_stress_strain, compression_platens, least_squares_slope, x_extent};
 use iksph::{Matrix, at};
 
 /// Position of the right-going velocity peak (row-averaged, parabola through the maximum bin).
@@ -98,26 +98,18 @@ fn uniaxial_compression_modulus_and_poisson_ratio() {
         .effects((ArtificialViscosity::new(0.2, 0.0).unwrap(),))
         .build()
         .unwrap();
-    let width = |x: &[Vector]| {
-        let (a, b) = x
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p.x), b.max(p.x))
-            });
-        b - a
-    };
-    let w0 = width(sim.positions());
+    let w0 = x_extent(sim.positions());
     let (mut sig, mut lat) = (Vec::new(), Vec::new());
     while sim.time() < t_load {
         sim.run_steps(25).unwrap();
         let (s, e) = axial_stress_strain(sim.walls(), w, h);
         if sim.time() > 20.0 * transit {
             sig.push((e, s));
-            lat.push((e, -(width(sim.positions()) - w0) / w0));
+            lat.push((e, -(x_extent(sim.positions()) - w0) / w0));
         }
     }
-    let modulus = common::slope(&sig);
-    let ratio = common::slope(&lat);
+    let modulus = least_squares_slope(&sig);
+    let ratio = least_squares_slope(&lat);
     let (e_ref, r_ref) = (rock.plane_strain_modulus(), -0.14 / 0.86);
     println!(
         "modulus {:.3} GPa (ref {:.3}), lateral/axial {ratio:.4} (ref {r_ref:.4})",
