@@ -9,7 +9,7 @@
 //!
 //! Run: `cargo run --release --example brazilian_disc`
 mod common;
-use iksph::mask::{KernelMask, PairMask, RowMask, StressDegradation};
+use iksph::mask::KernelMask;
 use iksph::specimens::{Brazilian, CurveLabels, RunOptions, principal_axis_from_vertical};
 
 fn main() {
@@ -18,18 +18,24 @@ fn main() {
     if let Some(r) = flags.rate {
         test.platen_speed = r;
     }
-    let r = match flags.coupling.as_str() {
-        "degrade" => run(&flags, &test, StressDegradation),
-        "pair" => run(&flags, &test, PairMask),
-        "row" => run(&flags, &test, RowMask),
-        other => {
-            eprintln!("error: --coupling must be degrade, pair or row, got {other:?}");
-            std::process::exit(2)
-        }
-    };
-    if let Err(e) = r {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+    let coupling = flags.coupling.clone();
+    common::dispatch(
+        &coupling,
+        Job {
+            flags: &flags,
+            test: &test,
+        },
+    );
+}
+
+struct Job<'a> {
+    flags: &'a common::Flags,
+    test: &'a Brazilian,
+}
+
+impl common::WithCoupling for Job<'_> {
+    fn run<M: KernelMask>(self, mask: M) -> Result<(), iksph::Error> {
+        run(self.flags, self.test, mask)
     }
 }
 

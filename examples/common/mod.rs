@@ -97,18 +97,19 @@ pub fn report(
     }
 }
 
-/// Run a compression specimen with the coupling named by `--coupling`, print a summary and write
-/// the report.
-pub fn compression(name: &str, title: &str, default_dx: f64, make: fn(f64) -> Compression) {
-    let flags = flags(name, default_dx);
-    let mut test = make(flags.dx);
-    if let Some(r) = flags.rate {
-        test.platen_speed = r;
-    }
-    let result = match flags.coupling.as_str() {
-        "degrade" => run_compression(&flags, title, &test, StressDegradation),
-        "pair" => run_compression(&flags, title, &test, PairMask),
-        "row" => run_compression(&flags, title, &test, RowMask),
+/// A run that can be done with any fracture coupling.
+pub trait WithCoupling {
+    /// Run with `mask`.
+    fn run<M: KernelMask>(self, mask: M) -> Result<(), iksph::Error>;
+}
+
+/// Run `job` with the coupling named by `--coupling` (degrade, pair or row); exit non-zero with a
+/// message on a bad name or an error.
+pub fn dispatch(coupling: &str, job: impl WithCoupling) {
+    let result = match coupling {
+        "degrade" => job.run(StressDegradation),
+        "pair" => job.run(PairMask),
+        "row" => job.run(RowMask),
         other => {
             eprintln!("error: --coupling must be degrade, pair or row, got {other:?}");
             std::process::exit(2)
@@ -118,6 +119,37 @@ pub fn compression(name: &str, title: &str, default_dx: f64, make: fn(f64) -> Co
         eprintln!("error: {e}");
         std::process::exit(1);
     }
+}
+
+struct CompressionJob<'a> {
+    flags: &'a Flags,
+    title: &'a str,
+    test: Compression,
+}
+
+impl WithCoupling for CompressionJob<'_> {
+    fn run<M: KernelMask>(self, mask: M) -> Result<(), iksph::Error> {
+        run_compression(self.flags, self.title, &self.test, mask)
+    }
+}
+
+/// Run a compression specimen with the coupling named by `--coupling`, print a summary and write
+/// the report.
+pub fn compression(name: &str, title: &str, default_dx: f64, make: fn(f64) -> Compression) {
+    let flags = flags(name, default_dx);
+    let mut test = make(flags.dx);
+    if let Some(r) = flags.rate {
+        test.platen_speed = r;
+    }
+    let coupling = flags.coupling.clone();
+    dispatch(
+        &coupling,
+        CompressionJob {
+            flags: &flags,
+            title,
+            test,
+        },
+    );
 }
 
 fn run_compression<M: KernelMask>(
