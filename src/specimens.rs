@@ -450,9 +450,6 @@ where
         let peak = rec.samples[rec.peak].stress;
         let past_peak = n > rec.peak && peak > 0.0;
         if opts.snapshots && past_peak && !post_taken && stress < 0.85 * peak {
-            if let Some(p) = peak_snap.take() {
-                rec.snapshots.push(p);
-            }
             rec.snapshots.push(snapshot(sim, "post-peak 85 %", s));
             post_taken = true;
         }
@@ -463,6 +460,7 @@ where
             break;
         }
     }
+    // The peak snapshot is the state at the highest stress of the whole run.
     if let Some(p) = peak_snap.take() {
         rec.snapshots.push(p);
     }
@@ -470,6 +468,8 @@ where
         let last = *rec.samples.last().expect("at least one sample");
         rec.snapshots.push(snapshot(sim, "end", last));
     }
+    rec.snapshots
+        .sort_by(|a, b| a.sample.time.total_cmp(&b.sample.time));
     rec.wall_seconds = clock.elapsed().as_secs_f64();
     rec.steps = sim.steps();
     Ok(rec)
