@@ -307,9 +307,11 @@ impl Record {
     }
     /// Largest E_kin/E_strain up to the peak (the quasi-static check).
     pub fn max_kinetic_ratio_to_peak(&self) -> f64 {
-        self.samples[..=self.peak.min(self.samples.len().saturating_sub(1))]
+        let peak = self.peak_sample().stress;
+        self.samples
             .iter()
-            .filter(|s| s.strain_energy > 0.0 && s.stress > 0.05 * self.peak_sample().stress)
+            .take(self.peak + 1)
+            .filter(|s| s.strain_energy > 0.0 && s.stress > 0.05 * peak)
             .map(|s| s.kinetic_energy / s.strain_energy)
             .fold(0.0, f64::max)
     }
