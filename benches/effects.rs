@@ -1,5 +1,6 @@
 //! What each optional effect costs: one full step of a 100 × 100 particle block, elastic only
-//! (`()`), with each effect alone, and with all of them. Group `step/<effects>`; compare the
+//! (`()`), with nested no-op effects `((), ((),))` (must equal `()`), with each effect alone, and
+//! with all of them. Group `step/<effects>`; compare the
 //! medians as ratios within one run.
 //!
 //! Run: `cargo bench --bench effects`
@@ -35,6 +36,8 @@ fn effects(c: &mut Criterion) {
     let av = ArtificialViscosity::new(1.0, 1.0).unwrap();
     let g = Gravity::new(Vector::new(0.0, -9.81)).unwrap();
     bench_one(c, "elastic", ());
+    // Nested no-op effects: every hook flag is false, so this must time the same as `()`.
+    bench_one(c, "nested_noop", ((), ((),)));
     bench_one(c, "gravity", (g,));
     bench_one(c, "energy", (EnergyEquation,));
     bench_one(c, "viscosity", (av,));
