@@ -213,3 +213,49 @@ fn two_flaws_grow_wings_and_coalesce() {
     assert!(away > 20, "wings did not grow: {away}");
     assert!(link, "the failed zone does not link the inner tips");
 }
+
+#[test]
+fn jointed_slope_fails_at_joint_tips_then_mobilises() {
+    let slope = iksph::specimens::Slope::new(0.7);
+    let h = 1.2 * slope.dx;
+    let (mut sim, pdsm) = slope.build().unwrap();
+    assert!(pdsm.marked > 50 && slope.joints.len() >= 5);
+    let opts = RunOptions {
+        sample_every: 100,
+        max_strain: 20.0,
+        stop_below: 0.0,
+        max_stress: 2.0 * slope.dx,
+        snapshots: false,
+    };
+    let rec = slope.run(&mut sim, &opts, |_| {}).unwrap();
+    let ff = rec.first_failure.unwrap();
+    let p = Vector::from(ff.position);
+    let to_joint = slope
+        .joints
+        .iter()
+        .map(|j| j.distance(p))
+        .fold(f64::INFINITY, f64::min);
+    let f_first = ff.sample.strain;
+    let f_mob = rec
+        .samples
+        .iter()
+        .find(|s| s.stress > slope.dx)
+        .map(|s| s.strain)
+        .unwrap();
+    println!(
+        "slope: first failure {:?} {:.2} h from a joint at F_o {f_first:.2}; mobilisation at F_o {f_mob:.2}",
+        ff.mode,
+        to_joint / h
+    );
+    assert_eq!(ff.mode, FailureMode::Tensile);
+    // The opened joint reaches r_d = h from its centre line: within 2 h of its face.
+    assert!(
+        to_joint < 3.0 * h,
+        "first failure {:.2} h from the nearest joint",
+        to_joint / h
+    );
+    assert!(
+        f_first > 0.05 && f_first < f_mob && f_mob < 10.0,
+        "F_o {f_first} then {f_mob}"
+    );
+}
