@@ -1,0 +1,160 @@
+//! The paper's cost study (IKSPH 2021, Sec. 5.5, Fig. 12) on this machine: the 50 × 100 mm
+//! single-flaw specimen at 50×100, 70×140, 100×200, 120×240 and 140×280 lattices, 1000 steps
+//! each with the full fracture physics on (Mohr–Coulomb, stress degradation, crack contact,
+//! viscosity, mirror-wall platens). The paper reports more than 5 h for 1000 steps at ≈ 40 000
+//! particles on an i5-6500.
+//!
+//! Prints a table (particles, seconds, particle-steps/s, µs per particle-step, times faster than
+//! the paper at 39 200), the 1- vs 2-thread speed-up at the largest size and the peak memory,
+//! ends with `particle-steps/s at 39200: <number>`, and writes `docs/performance.md` (with
+//! `--write-docs`) and the log-log plot `docs/img/cost_scaling.png`.
+//!
+//! Run: `cargo run --release --example cost_scaling [-- --steps 1000] [--write-docs]`
+use iksph::output::{Axis, Series, plot};
+use iksph::specimens::Compression;
+use std::time::Instant;
+
+const PAPER_SECONDS_39200: f64 = 5.0 * 3600.0;
+
+fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    pool.install(|| {
+        let test = Compression::single_flaw(0.05 / nx as f64);
+        let (mut sim, _) = test.build().expect("valid specimen");
+        sim.run_steps(5).expect("warm-up");
+        let t = Instant::now();
+        sim.run_steps(steps).expect("run");
+        (sim.len(), t.elapsed().as_secs_f64())
+    })
+}
+
+fn peak_rss_kib() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let steps: u64 = args
+        .iter()
+        .position(|a| a == "--steps")
+        .and_then(|i| args.get(i + 1))
+        .map(|s| s.parse().expect("--steps takes an integer"))
+        .unwrap_or(1000);
+    let write_docs = args.iter().any(|a| a == "--write-docs");
+    let threads = rayon::current_num_threads();
+    let mut rows = Vec::new();
+    println!("{steps} steps per size, {threads} threads");
+    println!(
+        "| lattice | particles | seconds | particle-steps/s | µs per particle-step | × faster than the paper |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for nx in [50usize, 70, 100, 120, 140] {
+        let (n, secs) = run(nx, steps, threads);
+        let rate = n as f64 * steps as f64 / secs;
+        let faster = if nx == 140 {
+            format!(
+                "{:.0}",
+                PAPER_SECONDS_39200 * (steps as f64 / 1000.0) / secs
+            )
+        } else {
+            "–".into()
+        };
+        let line = format!(
+            "| {nx}×{} | {n} | {secs:.2} | {rate:.3e} | {:.3} | {faster} |",
+            2 * nx,
+            1e6 / rate
+        );
+        println!("{line}");
+        rows.push((nx, n, secs, rate, line));
+    }
+    let (_, n_big, t2, r2, _) = rows[4];
+    let (_, t1) = run(140, steps / 5, 1);
+    let speedup = (t1 * 5.0) / t2;
+    let rss = peak_rss_kib().map(|k| k * 1024.0 / n_big as f64);
+    let per = rows.iter().map(|r| 1e6 / r.3).collect::<Vec<_>>();
+    let spread = per.iter().cloned().fold(f64::MIN, f64::max)
+        / per.iter().cloned().fold(f64::MAX, f64::min)
+        - 1.0;
+    println!("2 threads vs 1 thread at {n_big} particles: {speedup:.2}×");
+    println!(
+        "cost per particle-step: spread {:.0} % between the sizes",
+        100.0 * spread
+    );
+    if let Some(b) = rss {
+        println!("peak resident memory: {b:.0} bytes per particle (whole process, largest size)");
+    }
+    println!("particle-steps/s at 39200: {r2:.4e}");
+
+    // Log-log plot of time against particle count, with the paper's reported point.
+    let ours = Series {
+        label: "iksph (this machine)".into(),
+        points: rows
+            .iter()
+            .map(|r| (r.1 as f64, r.2 * 1000.0 / steps as f64))
+            .collect(),
+        colour: [20, 60, 200],
+        markers: true,
+    };
+    let linear = Series {
+        label: "linear in N".into(),
+        points: vec![
+            (
+                4000.0,
+                rows[0].2 * 1000.0 / steps as f64 * 4000.0 / rows[0].1 as f64,
+            ),
+            (
+                45000.0,
+                rows[0].2 * 1000.0 / steps as f64 * 45000.0 / rows[0].1 as f64,
+            ),
+        ],
+        colour: [150, 150, 150],
+        markers: false,
+    };
+    let paper = Series {
+        label: "paper, > 5 h".into(),
+        points: vec![(39200.0, PAPER_SECONDS_39200)],
+        colour: [215, 30, 30],
+        markers: true,
+    };
+    let img = plot(
+        &[ours, linear, paper],
+        "1000 steps of the single-flaw specimen",
+        "particles",
+        "seconds",
+        (Axis::Log, Axis::Log),
+        (800, 560),
+    );
+    if write_docs {
+        std::fs::create_dir_all("docs/img").expect("docs/img");
+        img.save(std::path::Path::new("docs/img/cost_scaling.png"))
+            .expect("write the plot");
+        let mut md = String::new();
+        md.push_str("# Performance\n\n");
+        md.push_str(&format!(
+            "Measured by `cargo run --release --example cost_scaling -- --write-docs` on this 2-core machine ({threads} threads, {steps} steps per size; 2026-12-13). The specimen is the paper's 50 × 100 mm single-flaw plate with the full fracture physics on (Mohr–Coulomb, stress degradation, crack contact, viscosity, mirror-wall platens); the paper (Sec. 5.5) reports more than 5 h for 1000 steps at ≈ 40 000 particles on an i5-6500.\n\n"
+        ));
+        md.push_str("| lattice | particles | seconds | particle-steps/s | µs per particle-step | × faster than the paper |\n|---|---|---|---|---|---|\n");
+        for r in &rows {
+            md.push_str(&r.4);
+            md.push('\n');
+        }
+        md.push_str(&format!(
+            "\n- 2 threads against 1 thread at {n_big} particles: {speedup:.2}×.\n"
+        ));
+        md.push_str(&format!(
+            "- Cost per particle-step varies by {:.0} % across the sizes (linear scaling).\n",
+            100.0 * spread
+        ));
+        if let Some(b) = rss {
+            md.push_str(&format!("- Peak resident memory of the whole process at the largest size: {b:.0} bytes per particle.\n"));
+        }
+        md.push_str("\n![time against particles](img/cost_scaling.png)\n");
+        std::fs::write("docs/performance.md", md).expect("write docs/performance.md");
+        println!("wrote docs/performance.md and docs/img/cost_scaling.png");
+    }
+}
