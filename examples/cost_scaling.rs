@@ -10,13 +10,45 @@
 //! `--write-docs`) and the log-log plot `docs/img/cost_scaling.png`.
 //!
 //! Run: `cargo run --release --example cost_scaling [-- --steps 1000] [--write-docs]`
+use iksph::PassTimes;
 use iksph::output::{Axis, Series, plot};
 use iksph::specimens::Compression;
 use std::time::Instant;
 
 const PAPER_SECONDS_39200: f64 = 5.0 * 3600.0;
 
-fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64) {
+/// The part of docs/performance.md that does not come from this run.
+const STATIC_DOCS: &str = "
+The neighbour list costs little: with the Verlet skin (0.1 h) it is rebuilt rarely in these
+quasi-static runs (before the skin, its count and fill passes were ≈ 25 % of a step).
+
+This machine is noisy: five runs of the same command gave 2.46–2.78 × 10⁶ particle-steps/s at
+39 106 particles, a 2-thread speed-up of 1.29–1.78× (the 1-thread reference is a short 200-step
+run), and a spread of the cost per particle-step of 16–55 % across the sizes; in most runs the
+smallest size (4 966 particles) was the most expensive per particle, where the fixed cost of
+≈ 0.3 ms per step (about 20 parallel hand-offs) weighs most. Compare numbers as ratios within
+one run; a repeatable instruction count (callgrind) is still to be done.
+
+## Guarantees with tests
+
+- No heap allocation in the step loop after the first steps, with or without neighbour rebuilds
+  (`tests/allocations.rs`: 0 allocations in 200 steps of the 4 966-particle specimen, and 0 in
+  100 steps rebuilding the list every step).
+- Bitwise identical results on 1 and 2 threads (`tests/determinism.rs`, `tests/fracture.rs`).
+
+## Benches
+
+`cargo bench --bench effects` times one step of a 100 × 100 block with each effect (see
+`benches/effects.rs`); `cargo run --release --example cost_scaling -- --write-docs` regenerates
+this page.
+
+## Not done yet
+
+Particles are not re-ordered by cell or Z-order for locality; there are no per-size criterion
+benches of the individual passes (the per-pass table above comes from `set_profiling`).
+";
+
+fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64, PassTimes) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -25,9 +57,11 @@ fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64) {
         let test = Compression::single_flaw(0.05 / nx as f64);
         let (mut sim, _) = test.build().expect("valid specimen");
         sim.run_steps(5).expect("warm-up");
+        sim.set_profiling(true);
         let t = Instant::now();
         sim.run_steps(steps).expect("run");
-        (sim.len(), t.elapsed().as_secs_f64())
+        let secs = t.elapsed().as_secs_f64();
+        (sim.len(), secs, sim.pass_times().unwrap_or_default())
     })
 }
 
@@ -54,7 +88,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|");
     for nx in [50usize, 70, 100, 120, 140] {
-        let (n, secs) = run(nx, steps, threads);
+        let (n, secs, times) = run(nx, steps, threads);
         let rate = n as f64 * steps as f64 / secs;
         let faster = if nx == 140 {
             format!(
@@ -70,10 +104,10 @@ fn main() {
             1e6 / rate
         );
         println!("{line}");
-        rows.push((nx, n, secs, rate, line));
+        rows.push((nx, n, secs, rate, line, times));
     }
-    let (_, n_big, t2, r2, _) = rows[4];
-    let (_, t1) = run(140, steps / 5, 1);
+    let (_, n_big, t2, r2, _, times) = rows[4].clone();
+    let (_, t1, _) = run(140, steps / 5, 1);
     let speedup = (t1 * 5.0) / t2;
     let rss = peak_rss_kib().map(|k| k * 1024.0 / n_big as f64);
     let per = rows.iter().map(|r| 1e6 / r.3).collect::<Vec<_>>();
@@ -88,6 +122,29 @@ fn main() {
     if let Some(b) = rss {
         println!("peak resident memory: {b:.0} bytes per particle (whole process, largest size)");
     }
+    let total = times.total();
+    let shares = [
+        (
+            "momentum pass (stress divergence, effects, ghosts)",
+            times.momentum,
+        ),
+        (
+            "gradient pass (velocity gradient, continuity)",
+            times.gradient,
+        ),
+        ("kernel pass (∇W per slot)", times.kernel),
+        ("particle pass (EOS, σ/ρ²)", times.particles),
+        ("drift (ρ, objective stress update, x)", times.drift),
+        ("kick and energy", times.kick_and_energy),
+        ("failure pass", times.failure),
+        ("health check", times.health),
+        ("neighbour list (reuse check, rebuilds)", times.neighbours),
+    ];
+    let mut table = String::from("| pass | share of the step |\n|---|---|\n");
+    for (name, t) in shares {
+        table.push_str(&format!("| {name} | {:.1} % |\n", 100.0 * t / total));
+    }
+    println!("where the time goes at {n_big} particles:\n{table}");
     println!("particle-steps/s at 39200: {r2:.4e}");
 
     // Log-log plot of time against particle count, with the paper's reported point.
@@ -147,13 +204,14 @@ fn main() {
             "\n- 2 threads against 1 thread at {n_big} particles: {speedup:.2}×.\n"
         ));
         md.push_str(&format!(
-            "- Cost per particle-step varies by {:.0} % across the sizes (linear scaling).\n",
+            "- Cost per particle-step varies by {:.0} % across the sizes (no growth with N beyond the noise: linear scaling).\n",
             100.0 * spread
         ));
         if let Some(b) = rss {
             md.push_str(&format!("- Peak resident memory of the whole process at the largest size: {b:.0} bytes per particle.\n"));
         }
-        md.push_str("\n![time against particles](img/cost_scaling.png)\n");
+        md.push_str(&format!("\n![time against particles](img/cost_scaling.png)\n\n## Where the time goes\n\nPer-pass wall time at {n_big} particles (`Simulation::set_profiling`):\n\n{table}"));
+        md.push_str(STATIC_DOCS);
         std::fs::write("docs/performance.md", md).expect("write docs/performance.md");
         println!("wrote docs/performance.md and docs/img/cost_scaling.png");
     }

@@ -138,6 +138,8 @@ pub struct Simulation<
     grad: Vec<Vector>,
     wslot: Vec<f64>,
     geometry: Vec<WallGeometry>,
+    /// Accumulated wall time per pass, when profiling is on.
+    profile: Option<PassTimes>,
     /// Verlet skin \[m\] and the positions at the last neighbour build.
     skin: f64,
     x_build: Vec<Vector>,
@@ -555,6 +557,7 @@ where
             grad: Vec::new(),
             wslot: Vec::new(),
             geometry: Vec::new(),
+            profile: None,
             skin: self.skin_over_h * h,
             x_build: Vec::new(),
             rebuilds: 0,
@@ -597,6 +600,69 @@ fn chunks<T: Send>(
         Either::Left((0..nchunks).into_par_iter().map(|_| <&mut [T]>::default()))
     } else {
         Either::Right(v.par_chunks_mut(CHUNK * per_row))
+    }
+}
+
+/// Wall-clock seconds spent in each pass of the step, accumulated while profiling is on
+/// ([`Simulation::set_profiling`]). For "where the time goes"; compare shares within one run.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[non_exhaustive]
+pub struct PassTimes {
+    /// Neighbour-list reuse check and rebuilds.
+    pub neighbours: f64,
+    /// Kernel gradients (and values) per neighbour slot.
+    pub kernel: f64,
+    /// Particle pass: EOS, signal speed, stress over ρ², effect `prepare`.
+    pub particles: f64,
+    /// Momentum pass with the effects' pair terms and mirror ghosts, wall reactions.
+    pub momentum: f64,
+    /// Kick, velocity constraints and the energy pass.
+    pub kick_and_energy: f64,
+    /// Velocity gradient, kernel correction and continuity.
+    pub gradient: f64,
+    /// Drift of ρ, S and x; walls.
+    pub drift: f64,
+    /// Failure pass.
+    pub failure: f64,
+    /// Numerical-health check.
+    pub health: f64,
+    /// Steps profiled.
+    pub steps: u64,
+}
+
+impl PassTimes {
+    /// Sum of all passes \[s\].
+    pub fn total(&self) -> f64 {
+        self.neighbours
+            + self.kernel
+            + self.particles
+            + self.momentum
+            + self.kick_and_energy
+            + self.gradient
+            + self.drift
+            + self.failure
+            + self.health
+    }
+}
+
+/// Lap timer for [`PassTimes`]; does nothing (no clock reads) when profiling is off.
+struct PassClock(Option<std::time::Instant>);
+
+impl PassClock {
+    fn start(on: bool) -> Self {
+        Self(on.then(std::time::Instant::now))
+    }
+    #[inline]
+    fn lap(
+        &mut self,
+        times: &mut Option<PassTimes>,
+        field: impl FnOnce(&mut PassTimes) -> &mut f64,
+    ) {
+        if let (Some(t0), Some(p)) = (self.0, times.as_mut()) {
+            let now = std::time::Instant::now();
+            *field(p) += (now - t0).as_secs_f64();
+            self.0 = Some(now);
+        }
     }
 }
 
@@ -693,15 +759,20 @@ where
     }
 
     fn step_inner(&mut self) -> Result<()> {
+        let mut clock = PassClock::start(self.profile.is_some());
         let dt = self.next_dt();
         let t = self.time;
         // Forces at t_n from x^n, ρ^n, S^n (velocities of the effects: v^{n-1/2}).
         self.set_geometry(t);
         self.update_neighbours();
+        clock.lap(&mut self.profile, |p| &mut p.neighbours);
         self.kernel_pass();
+        clock.lap(&mut self.profile, |p| &mut p.kernel);
         self.pass_particles(t);
+        clock.lap(&mut self.profile, |p| &mut p.particles);
         self.pass_momentum(t);
         self.update_reactions();
+        clock.lap(&mut self.profile, |p| &mut p.momentum);
         // Kick: v^{n+1/2} = v^{n-1/2} + ½(dt_{n-1} + dt_n) a^n (first step: ½ dt).
         let kick = 0.5 * (self.last_dt + dt);
         if X::ENERGY {
@@ -712,9 +783,11 @@ where
         if X::ENERGY {
             self.pass_energy(kick);
         }
+        clock.lap(&mut self.profile, |p| &mut p.kick_and_energy);
         // Rates of ρ and S from v^{n+1/2} on the x^n neighbourhood; drift.
         self.set_geometry(t + 0.5 * dt);
         self.pass_gradient();
+        clock.lap(&mut self.profile, |p| &mut p.gradient);
         self.drift(dt);
         for w in &mut self.walls {
             w.advance(t, dt);
@@ -723,10 +796,14 @@ where
         self.last_dt = dt;
         let step = self.step;
         self.step += 1;
+        clock.lap(&mut self.profile, |p| &mut p.drift);
         if F::ACTIVE {
             self.failure_pass();
         }
-        self.check_health().map_err(|e| match e {
+        clock.lap(&mut self.profile, |p| &mut p.failure);
+        let health = self.check_health();
+        clock.lap(&mut self.profile, |p| &mut p.health);
+        health.map_err(|e| match e {
             Error::NonFinite {
                 quantity, particle, ..
             } => Error::NonFinite {
@@ -1375,44 +1452,49 @@ where
 
     fn check_health(&self) -> Result<()> {
         let s = &self.st;
+        let (lo, hi) = self.domain;
+        let outside = |p: &Vector| p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y;
+        let bad = |i: usize| {
+            !(s.velocity[i].is_finite()
+                && s.position[i].is_finite()
+                && s.density[i].is_finite()
+                && s.density[i] > 0.0
+                && s.stress[i].is_finite()
+                && (!X::ENERGY || s.energy[i].is_finite()))
+                || outside(&s.position[i])
+        };
+        // One fused parallel scan; the (rare) report is found serially, in a fixed order.
+        let n = s.position.len();
+        if !(0..n).into_par_iter().with_min_len(4096).any(bad) {
+            return Ok(());
+        }
         let err = |quantity, particle| Error::NonFinite {
             quantity,
             particle,
             step: self.step,
         };
-        if let Some(i) = s.velocity.par_iter().position_first(|p| !p.is_finite()) {
+        if let Some(i) = s.velocity.iter().position(|p| !p.is_finite()) {
             return Err(err("velocity", i));
         }
-        if let Some(i) = s.position.par_iter().position_first(|p| !p.is_finite()) {
+        if let Some(i) = s.position.iter().position(|p| !p.is_finite()) {
             return Err(err("position", i));
         }
-        if let Some(i) = s
-            .density
-            .par_iter()
-            .position_first(|p| !(p.is_finite() && *p > 0.0))
-        {
+        if let Some(i) = s.density.iter().position(|p| !(p.is_finite() && *p > 0.0)) {
             return Err(err("density", i));
         }
-        if let Some(i) = s.stress.par_iter().position_first(|p| !p.is_finite()) {
+        if let Some(i) = s.stress.iter().position(|p| !p.is_finite()) {
             return Err(err("deviatoric_stress", i));
         }
-        if let Some(i) = s.energy.par_iter().position_first(|p| !p.is_finite()) {
+        if let Some(i) = s.energy.iter().position(|p| !p.is_finite()) {
             return Err(err("energy", i));
         }
-        let (lo, hi) = self.domain;
-        if let Some(i) = s
-            .position
-            .par_iter()
-            .position_first(|p| p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y)
-        {
-            return Err(Error::ParticleEscaped {
-                particle: i,
-                x: s.position[i].x,
-                y: s.position[i].y,
-                step: self.step,
-            });
-        }
-        Ok(())
+        let i = s.position.iter().position(outside).unwrap_or(0);
+        Err(Error::ParticleEscaped {
+            particle: i,
+            x: s.position[i].x,
+            y: s.position[i].y,
+            step: self.step,
+        })
     }
 }
 
@@ -1520,6 +1602,17 @@ where
     /// The current neighbour list (radius 2h + skin; built at the last rebuild).
     pub fn neighbour_list(&self) -> &NeighbourList {
         &self.nl
+    }
+    /// Switch per-pass timing on (resetting the totals) or off.
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profile = on.then(PassTimes::default);
+    }
+    /// Per-pass wall times accumulated since profiling was switched on.
+    pub fn pass_times(&self) -> Option<PassTimes> {
+        self.profile.map(|mut p| {
+            p.steps = self.step;
+            p
+        })
     }
     /// Number of neighbour-list builds so far.
     pub fn neighbour_rebuilds(&self) -> u64 {
