@@ -22,9 +22,9 @@ const STATIC_DOCS: &str = "
 The neighbour list costs little: with the Verlet skin (0.1 h) it is rebuilt rarely in these
 quasi-static runs (before the skin, its count and fill passes were ≈ 25 % of a step).
 
-This machine is noisy: five runs of the same command gave 2.46–2.78 × 10⁶ particle-steps/s at
-39 106 particles, a 2-thread speed-up of 1.29–1.78× (the 1-thread reference is a short 200-step
-run), and a spread of the cost per particle-step of 16–55 % across the sizes; in most runs the
+This machine is noisy: six runs of the same command gave 2.46–3.65 × 10⁶ particle-steps/s at
+39 106 particles, a 2-thread speed-up of 1.29–1.82× (a 200-step 1-thread reference in the first runs; now the
+same number of steps as the 2-thread run), and a spread of the cost per particle-step of 16–55 % across the sizes; in most runs the
 smallest size (4 966 particles) was the most expensive per particle, where the fixed cost of
 ≈ 0.3 ms per step (about 20 parallel hand-offs) weighs most. Compare numbers as ratios within
 one run; a repeatable instruction count (callgrind) is still to be done.
@@ -107,8 +107,8 @@ fn main() {
         rows.push((nx, n, secs, rate, line, times));
     }
     let (_, n_big, t2, r2, _, times) = rows[4].clone();
-    let (_, t1, _) = run(140, steps / 5, 1);
-    let speedup = (t1 * 5.0) / t2;
+    let (_, t1, _) = run(140, steps, 1);
+    let speedup = t1 / t2;
     let rss = peak_rss_kib().map(|k| k * 1024.0 / n_big as f64);
     let per = rows.iter().map(|r| 1e6 / r.3).collect::<Vec<_>>();
     let spread = per.iter().cloned().fold(f64::MIN, f64::max)
