@@ -23,7 +23,7 @@
 //! defaults here use a CFL-limited step (Courant 0.3, ≈ 9× the paper's dt) and a platen closing
 //! speed per specimen chosen so that its peak is reached after ≈ 40–50 P-wave transit times:
 //! 0.75 H/s for the intact specimen (peak strain 1.47e-3), 0.25 H/s for specimen (1), 0.15 H/s
-//! and 0.08 H/s for specimens (2) and (3), whose peaks come at ≈ 0.035 % strain. The run
+//! and 0.04 H/s for specimens (2) and (3), whose peaks come at ≈ 0.03 % strain. The run
 //! reports E_kin/E_strain to show how quasi-static it stayed (PHYSICS.md F: ≳ 50 transits is
 //! usually fine).
 
@@ -150,10 +150,10 @@ impl Compression {
     /// Specimen (3), paper Fig. 8–9: 150 × 300 mm, 15 flaws of L = 40 mm at 45° in an echelon
     /// array of 3 columns (transverse spacing C = 45 mm) × 5 rows (longitudinal spacing
     /// S = 40 mm), centred (PHYSICS.md C6: our reading of the figure).
-    /// Platens close at 0.08 H/s (≈ 40 transits to its peak near 0.035 % strain).
+    /// Platens close at 0.04 H/s (≈ 60 transits to its peak near 0.03 % strain).
     pub fn flaw_array(dx: f64) -> Self {
         let mut s = Self::base("flaw_array", 0.15, 0.3, dx);
-        s.platen_speed = 0.08 * s.height;
+        s.platen_speed = 0.04 * s.height;
         let (c, sp) = (0.045, 0.04);
         for row in 0..5 {
             for col in 0..3 {
