@@ -21,7 +21,7 @@ mod common;
 use iksph::effects::{ArtificialViscosity, CrackContact};
 use iksph::failure::{FailureCriterion, FailureInput, FailureMode};
 use iksph::mask::StressDegradation;
-use iksph::specimens::{Compression, CurveLabels, RunOptions, run_loading};
+use iksph::specimens::{Compression, CurveLabels, RunOptions};
 use iksph::{Error, Material, Simulation};
 
 /// Hoek–Brown criterion for intact rock with a tension cut-off at its own tensile strength.
@@ -105,14 +105,9 @@ fn main() -> Result<(), Error> {
         max_strain: 2e-3,
         ..RunOptions::default()
     };
-    let (w, h) = (test.width, test.height);
-    let rec = run_loading(
+    let rec = test.run(
         &mut sim,
         &opts,
-        |s| {
-            let (stress, strain) = iksph::scenarios::axial_stress_strain(s.walls(), w, h);
-            (strain, stress)
-        },
         common::progress(flags.quiet, 20, "strain %", 100.0, "stress MPa", 1e-6),
     )?;
     let peak = rec.peak_sample();

@@ -919,13 +919,16 @@ where
 
     /// The Courant-1 time step `min_i h/(c_i + |v_i|)` of the current state \[s\].
     pub fn stable_time_step(&self) -> f64 {
+        // A parallel max is exact, so the step does not depend on the thread count.
         let vmax = self
             .de
             .signal_speed
-            .iter()
+            .par_iter()
+            .with_min_len(self.min_elems())
             .zip(&self.st.velocity)
             .map(|(&c, v)| c + v.length())
-            .fold(self.effects.max_speed(), f64::max);
+            .reduce(|| 0.0, f64::max)
+            .max(self.effects.max_speed());
         self.h / vmax
     }
 
@@ -1407,6 +1410,7 @@ where
         let mut mode = std::mem::take(&mut self.fr.mode);
         let mut time = std::mem::take(&mut self.fr.time);
         let mut hist = std::mem::take(&mut self.fr.history);
+        let mut stress = std::mem::take(&mut self.st.stress);
         let (t, dt) = (self.time, self.last_dt);
         let min = self.min_elems();
         let this = &*self;
@@ -1414,8 +1418,9 @@ where
             .with_min_len(min)
             .zip(time.par_iter_mut())
             .zip(hist.par_iter_mut())
+            .zip(stress.par_iter_mut())
             .enumerate()
-            .for_each(|(i, ((m, ft), h))| {
+            .for_each(|(i, (((m, ft), h), s))| {
                 if m.is_failed() {
                     return;
                 }
@@ -1423,10 +1428,10 @@ where
                 let rho = this.st.density[i];
                 let e = if X::ENERGY { this.st.energy[i] } else { 0.0 };
                 let p = mat.eos.evaluate(rho, e).pressure;
-                let stress = this.st.stress[i].total(p);
+                let sigma = s.total(p);
                 let input = FailureInput {
-                    stress,
-                    principal: stress.principal(),
+                    stress: sigma,
+                    principal: sigma.principal(),
                     pressure: p,
                     dt,
                     time: t,
@@ -1435,16 +1440,13 @@ where
                 if new.is_failed() {
                     *m = new;
                     *ft = t;
+                    if M::DEGRADES {
+                        // A degraded particle carries no deviatoric stress from now on.
+                        *s = Stress::ZERO;
+                    }
                 }
             });
-        if M::DEGRADES {
-            // A degraded particle carries no deviatoric stress from the step it failed in on.
-            for ((s, m), &ft) in self.st.stress.iter_mut().zip(&mode).zip(&time) {
-                if m.is_failed() && ft == t {
-                    *s = Stress::ZERO;
-                }
-            }
-        }
+        self.st.stress = stress;
         self.fr.mode = mode;
         self.fr.time = time;
         self.fr.history = hist;

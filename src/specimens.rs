@@ -479,12 +479,22 @@ where
 
 impl Compression {
     /// Run the compression test: sample (strain, stress) from the platens, stop after the peak.
-    pub fn run<M: KernelMask>(
+    /// Works for any simulation whose first two walls are this specimen's bottom and top platens
+    /// (e.g. one built with a user's own failure criterion, `examples/custom_failure.rs`).
+    pub fn run<K, E, F, N, M, X>(
         &self,
-        sim: &mut RockSim<M>,
+        sim: &mut Simulation<K, E, F, N, M, X>,
         opts: &RunOptions,
         observe: impl FnMut(&Sample),
-    ) -> Result<Record> {
+    ) -> Result<Record>
+    where
+        K: Kernel,
+        E: EquationOfState,
+        F: FailureCriterion,
+        N: NeighbourSearch,
+        M: KernelMask,
+        X: Effect,
+    {
         let (w, h) = (self.width, self.height);
         run_loading(
             sim,

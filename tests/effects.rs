@@ -121,3 +121,40 @@ fn artificial_stress_and_xsph_run_and_conserve_momentum() {
     sim.run_steps(200).unwrap();
     assert!((sim.linear_momentum() - p0).length() < 1e-12 * scale);
 }
+
+#[test]
+fn xsph_pulls_a_fast_particle_towards_its_neighbours_velocity() {
+    // One particle moving at u through a block at rest. XSPH advects it with
+    // u + ε Σ_j (m_j/ρ̄)(0 − u) W_ij = u (1 − ε Σ_{j≠i} V_j W_ij) ≈ u (1 − 0.5 (1 − V W(0))),
+    // i.e. 0.66 u for h = 1.2 Δx (V W(0) = 10/(7π·1.44) = 0.316); a sign error would give 1.34 u.
+    let dx = 1e-3;
+    let s = Specimen::rectangle(Vector::ZERO, Vector::new(0.011, 0.011), dx).unwrap();
+    let centre = s
+        .positions()
+        .iter()
+        .position(|p| (*p - Vector::splat(0.0055)).length() < 1e-6)
+        .unwrap();
+    let u = 1e-3;
+    let s = s.with_velocity(|p| {
+        if (p - Vector::splat(0.0055)).length() < 1e-6 {
+            Vector::new(u, 0.0)
+        } else {
+            Vector::ZERO
+        }
+    });
+    let mut sim = Simulation::builder(s)
+        .material(Material::elastic(common::rock()))
+        .time_step(TimeStep::Fixed(1e-9))
+        .effects((Xsph::default(),))
+        .build()
+        .unwrap();
+    let x0 = sim.positions()[centre];
+    sim.step().unwrap();
+    let moved = (sim.positions()[centre] - x0).x / (u * 1e-9);
+    let vw0 = 10.0 / (7.0 * std::f64::consts::PI * 1.44);
+    let expect = 1.0 - 0.5 * (1.0 - vw0);
+    assert!(
+        (moved / expect - 1.0).abs() < 0.02,
+        "moved {moved} u dt, expected {expect}"
+    );
+}

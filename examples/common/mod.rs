@@ -168,26 +168,18 @@ fn run_compression<M: KernelMask>(
         test.transit_time() * 1e6,
         flags.coupling
     );
-    let mut max_imbalance = 0.0f64;
-    let mut max_reaction = 0.0f64;
-    let mut show = progress(flags.quiet, 20, "strain %", 100.0, "stress MPa", 1e-6);
     let opts = RunOptions {
         max_strain: 2e-3,
         ..RunOptions::default()
     };
-    let rec = iksph::specimens::run_loading(
+    let rec = test.run(
         &mut sim,
         &opts,
-        |s| {
-            let (stress, strain) =
-                iksph::scenarios::axial_stress_strain(s.walls(), test.width, test.height);
-            (strain, stress)
-        },
-        |s| show(s),
+        progress(flags.quiet, 20, "strain %", 100.0, "stress MPa", 1e-6),
     )?;
     // The platens' reaction and the internal force imbalance at the end (row mask diagnostic).
-    max_imbalance = max_imbalance.max(sim.net_internal_force().length());
-    max_reaction = max_reaction.max(sim.walls()[1].reaction().length());
+    let imbalance =
+        sim.net_internal_force().length() / sim.walls()[1].reaction().length().max(1e-300);
     let peak = rec.peak_sample();
     let last = rec.samples.last().copied().unwrap_or_default();
     println!(
@@ -207,7 +199,7 @@ fn run_compression<M: KernelMask>(
     extra.insert("coupling".into(), flags.coupling.clone().into());
     extra.insert(
         "net_internal_force_over_platen_force_at_end".into(),
-        (max_imbalance / max_reaction.max(1e-300)).into(),
+        imbalance.into(),
     );
     let labels = CurveLabels {
         x: "axial strain (%)",

@@ -78,3 +78,55 @@ impl Effect for ArtificialStress {
         [o.x_axis.x, o.y_axis.y, o.y_axis.x]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Stress;
+
+    fn ctx(stress: Stress) -> ParticleCtx {
+        ParticleCtx {
+            i: 0,
+            time: 0.0,
+            position: Vector::ZERO,
+            velocity: Vector::ZERO,
+            density: 2000.0,
+            pressure: -stress.mean(),
+            stress,
+            principal: stress.principal(),
+            mass: 1.0,
+            h: 1.0,
+            dx: 1.0,
+        }
+    }
+
+    fn r(stress: Stress) -> RTensor {
+        let mut r = RTensor::default();
+        ArtificialStress::default().prepare(&ctx(stress), &mut r);
+        r
+    }
+
+    #[test]
+    fn tension_only_and_rotated_with_the_principal_frame() {
+        let k = -0.3 / (2000.0 * 2000.0);
+        // Uniaxial tension along x: R_xx = −ε σ/ρ², nothing else.
+        let a = r(Stress::new(1e6, 0.0, 0.0, 0.0));
+        assert!((a[0] - k * 1e6).abs() < 1e-15 && a[1].abs() < 1e-15 && a[2].abs() < 1e-15);
+        // Compression gets no artificial stress.
+        assert_eq!(r(Stress::new(-1e6, -2e6, 0.0, 0.0)), [0.0, 0.0, 0.0]);
+        // The same tension rotated by 45°: R = k σ n⊗n with n = (1, 1)/√2.
+        let b = r(Stress::new(1e6, 0.0, 0.0, 0.0).rotated(std::f64::consts::FRAC_PI_4));
+        for (got, want) in b.iter().zip([0.5, 0.5, 0.5]) {
+            assert!(
+                (got - k * 1e6 * want).abs() < 1e-12 * (k * 1e6).abs(),
+                "{b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn mirrored_scratch_flips_shear_for_a_wall_normal_to_y() {
+        let m = ArtificialStress::default().mirror_scratch(&[1.0, 2.0, 3.0], Vector::Y);
+        assert_eq!(m, [1.0, 2.0, -3.0]);
+    }
+}
