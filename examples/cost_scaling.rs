@@ -22,30 +22,56 @@ const STATIC_DOCS: &str = "
 The neighbour list costs little: with the Verlet skin (0.1 h) it is rebuilt rarely in these
 quasi-static runs (before the skin, its count and fill passes were ≈ 25 % of a step).
 
-This machine is noisy: six runs of the same command gave 2.46–3.65 × 10⁶ particle-steps/s at
-39 106 particles, a 2-thread speed-up of 1.29–1.82× (a 200-step 1-thread reference in the first runs; now the
-same number of steps as the 2-thread run), and a spread of the cost per particle-step of 16–55 % across the sizes; in most runs the
-smallest size (4 966 particles) was the most expensive per particle, where the fixed cost of
-≈ 0.3 ms per step (about 20 parallel hand-offs) weighs most. Compare numbers as ratios within
-one run; a repeatable instruction count (callgrind) is still to be done.
+## Linear cost, measured without the noise
+
+Wall time on this 2-core VM varies by ±15 % between runs, so the scaling is also measured in
+instructions (valgrind `callgrind`, 1 thread, the same specimen; instructions of a 30-step run
+minus a 10-step run, so set-up cancels; 2026-12-13):
+
+| particles | instructions per particle-step |
+|---|---|
+| 4 966 | 6 859 |
+| 39 106 | 6 791 |
+
+The work per particle-step differs by 1.0 % between the smallest and the largest size: the step
+is O(N). What remains of the per-size spread in wall time is parallel overhead at small sizes.
+Until 2026-12-13 the element-wise passes (drift, failure, health check) ran serially below
+4 096 particles per job, so at 4 966 particles ≈ 18 % of the step ran on one thread and the
+2-thread speed-up there was 1.33× (cost spread 47 % in `cargo bench --bench scaling`); with a
+1 024-particle floor and drift fused into one pass, the 4 966-particle specimen runs at
+3.0–3.4 × 10⁶ particle-steps/s instead of 2.7 × 10⁶.
+
+## Particle order
+
+`Specimen::sort_spatially` puts particles in Morton (Z-order) of their lattice cells, and the
+specimen builders do so. `cargo bench --bench scaling -- order` at 39 106 particles (2 threads):
+lattice (row) order 3.50, Morton order 3.49, randomly shuffled 1.97 × 10⁶ particle-steps/s.
+A lattice fill is already local enough (a row of 140–280 particles and its neighbours fit in
+L2), but a specimen assembled in arbitrary order (merged bodies, imported positions) steps 1.8×
+slower until it is sorted. The solver does not re-sort during a run: particles of a solid move a
+few Δx at most, so the initial order stays local.
 
 ## Guarantees with tests
 
 - No heap allocation in the step loop after the first steps, with or without neighbour rebuilds
   (`tests/allocations.rs`: 0 allocations in 200 steps of the 4 966-particle specimen, and 0 in
   100 steps rebuilding the list every step).
-- Bitwise identical results on 1 and 2 threads (`tests/determinism.rs`, `tests/fracture.rs`).
+- Bitwise identical results on 1 and 2 threads: `tests/fracture.rs` compares every byte of the
+  state (`Simulation::state_digest` and each field) after 200 steps of a fracturing impact;
+  `tests/determinism.rs` does the same for an elastic block with every effect on.
 
 ## Benches
 
-`cargo bench --bench effects` times one step of a 100 × 100 block with each effect (see
-`benches/effects.rs`); `cargo run --release --example cost_scaling -- --write-docs` regenerates
-this page.
-
-## Not done yet
-
-Particles are not re-ordered by cell or Z-order for locality; there are no per-size criterion
-benches of the individual passes (the per-pass table above comes from `set_profiling`).
+- `cargo bench --bench scaling` (≈ 3 min): `kernel/cubic_spline_grad`, `neighbour_build/<N>`,
+  `step/<N>` at the five sizes, `pass/<pass>/<N>` (one pass inside real steps, at the smallest
+  and largest size) and `order/<input|morton|shuffled>`; throughput is in particles, so
+  `step/*` reads as particle-steps per second. One run (2 threads, 2026-12-13, before the
+  element-wise floor was lowered): kernel 224 × 10⁶ gradients/s; neighbour build 3.8–4.4 × 10⁶
+  particles/s at every size; step 2.36 / 3.09 / 3.31 / 3.14 / 3.47 × 10⁶ particle-steps/s at
+  4 966 / 9 750 / 19 932 / 28 718 / 39 106 particles (1 thread: 1.77 / 1.81 / 1.91 / 1.84 /
+  1.88, a 7.7 % spread).
+- `cargo bench --bench effects`: one step of a 100 × 100 block with each effect.
+- `cargo run --release --example cost_scaling -- --write-docs` regenerates this page.
 ";
 
 fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64, PassTimes) {

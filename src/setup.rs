@@ -191,6 +191,83 @@ impl Specimen {
         before - k
     }
 
+    /// Reorder the particles: particle `k` of the result is particle `order[k]` of `self`.
+    /// Every per-particle field moves with its particle; cut fissures are geometry and do not
+    /// change. `order` must be a permutation of `0..len()` ([`Error::InvalidParameter`] names
+    /// the first repeated or out-of-range entry otherwise).
+    pub fn permute(&mut self, order: &[usize]) -> Result<()> {
+        let n = self.len();
+        let bad = |k: usize, v: usize| Error::InvalidParameter {
+            name: "order",
+            value: v as f64,
+            reason: if k < n {
+                "entry repeated or out of range: must be a permutation of 0..len()"
+            } else {
+                "length differs from the number of particles"
+            },
+        };
+        if order.len() != n {
+            return Err(bad(n, order.len()));
+        }
+        let mut seen = vec![false; n];
+        for (k, &i) in order.iter().enumerate() {
+            if i >= n || std::mem::replace(&mut seen[i], true) {
+                return Err(bad(k, i));
+            }
+        }
+        self.apply_order(order);
+        Ok(())
+    }
+
+    /// [`Specimen::permute`] without the check (`order` is known to be a permutation).
+    fn apply_order(&mut self, order: &[usize]) {
+        fn gather<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+            *v = order.iter().map(|&i| v[i]).collect();
+        }
+        gather(&mut self.position, order);
+        gather(&mut self.velocity, order);
+        gather(&mut self.stress, order);
+        gather(&mut self.material, order);
+        gather(&mut self.mode, order);
+    }
+
+    /// Put the particles in Morton (Z-order) of their lattice cells (size Δx), so particles
+    /// that are close in space are close in memory and the neighbour passes read mostly cached
+    /// data whatever order the specimen was assembled in (merged bodies, imported positions).
+    /// Ties keep the input order, so the result is deterministic. Returns the permutation
+    /// applied (`new[k] = old[order[k]]`).
+    ///
+    /// The simulation does not re-sort during a run: particles of a solid move a few Δx at
+    /// most, so the order set here stays local (see `docs/performance.md` for the measured
+    /// effect).
+    ///
+    /// ```
+    /// use iksph::{Specimen, Vector};
+    /// let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(4e-3, 4e-3), 1e-3).unwrap();
+    /// let order = s.sort_spatially();
+    /// // The first four particles are the lower-left 2 × 2 block.
+    /// assert_eq!(&order[..4], &[0, 1, 4, 5]);
+    /// ```
+    pub fn sort_spatially(&mut self) -> Vec<usize> {
+        let order = if self.is_empty() {
+            Vec::new()
+        } else {
+            let (lo, _) = self.bounds();
+            let key = |p: Vector| -> u64 {
+                let c = ((p - lo) / self.dx).floor().max(Vector::ZERO);
+                morton(
+                    c.x.min(u32::MAX as f64) as u32,
+                    c.y.min(u32::MAX as f64) as u32,
+                )
+            };
+            let mut order: Vec<usize> = (0..self.len()).collect();
+            order.sort_by_key(|&i| (key(self.position[i]), i));
+            order
+        };
+        self.apply_order(&order);
+        order
+    }
+
     /// Initial failure modes (all `Intact` unless PDSM flagged particles).
     pub fn failure_modes(&self) -> &[FailureMode] {
         &self.mode
@@ -255,6 +332,19 @@ impl Specimen {
             hi + Vector::splat(0.5 * self.dx),
         )
     }
+}
+
+/// Interleave the bits of `x` (even bits) and `y` (odd bits): the Morton (Z-order) key.
+fn morton(x: u32, y: u32) -> u64 {
+    fn spread(v: u32) -> u64 {
+        let mut v = v as u64;
+        v = (v | (v << 16)) & 0x0000_FFFF_0000_FFFF;
+        v = (v | (v << 8)) & 0x00FF_00FF_00FF_00FF;
+        v = (v | (v << 4)) & 0x0F0F_0F0F_0F0F_0F0F;
+        v = (v | (v << 2)) & 0x3333_3333_3333_3333;
+        (v | (v << 1)) & 0x5555_5555_5555_5555
+    }
+    spread(x) | (spread(y) << 1)
 }
 
 /// Even–odd point-in-polygon test.

@@ -880,31 +880,24 @@ where
     fn drift(&mut self, dt: f64) {
         let min = self.min_elems();
         let (s, r) = (&mut self.st, &self.ra);
-        s.density
-            .par_iter_mut()
-            .with_min_len(min)
-            .zip(&r.density)
-            .for_each(|(x, &d)| *x += d * dt);
         let (mats, ids, lg) = (
             &self.materials,
             &self.de.material,
             &self.de.velocity_gradient,
         );
-        s.stress
+        let xs = &r.xsph;
+        // One fused pass (one parallel hand-off per step instead of three).
+        s.density
             .par_iter_mut()
             .with_min_len(min)
+            .zip(s.stress.par_iter_mut())
+            .zip(s.position.par_iter_mut())
             .enumerate()
-            .for_each(|(i, st)| {
+            .for_each(|(i, ((rho, st), x))| {
+                *rho += r.density[i] * dt;
                 let g = mats[ids[i] as usize].shear_modulus;
                 *st = jaumann_update(st, &lg[i], g, dt);
-            });
-        let xs = &r.xsph;
-        s.position
-            .par_iter_mut()
-            .with_min_len(min)
-            .enumerate()
-            .zip(&s.velocity)
-            .for_each(|((i, x), &v)| {
+                let v = s.velocity[i];
                 let u = if X::XSPH { v + xs[i] } else { v };
                 *x += u * dt;
             });
@@ -1109,13 +1102,15 @@ where
         }
     }
 
-    /// Smallest number of elements per parallel job for element-wise passes.
+    /// Smallest number of elements per parallel job for element-wise passes (1 024 particles
+    /// are ≈ 40 µs of drift or failure work, well above the cost of a hand-off; a larger floor
+    /// left these passes serial at 5 000 particles, ≈ 18 % of the step on one thread).
     #[inline]
     fn min_elems(&self) -> usize {
         if self.st.position.len() < SERIAL_BELOW {
             usize::MAX
         } else {
-            4096
+            SERIAL_BELOW
         }
     }
 
@@ -1467,7 +1462,11 @@ where
         };
         // One fused parallel scan; the (rare) report is found serially, in a fixed order.
         let n = s.position.len();
-        if !(0..n).into_par_iter().with_min_len(4096).any(bad) {
+        if !(0..n)
+            .into_par_iter()
+            .with_min_len(self.min_elems())
+            .any(bad)
+        {
             return Ok(());
         }
         let err = |quantity, particle| Error::NonFinite {
@@ -1693,8 +1692,54 @@ where
             })
             .sum()
     }
+    /// A 64-bit digest (FNV-1a over the IEEE bit patterns) of the integrated state: time, step
+    /// count, last Δt, positions, velocities, densities, deviatoric stresses, energies, failure
+    /// modes and times, and each wall's displacement and reaction. Two runs with equal digests
+    /// hold the same bits (up to a 2⁻⁶⁴ collision); one flipped bit anywhere changes it.
+    pub fn state_digest(&self) -> u64 {
+        let mut h = Fnv1a::default();
+        h.f64s([self.time, self.last_dt]);
+        h.word(self.step);
+        h.vectors(&self.st.position);
+        h.vectors(&self.st.velocity);
+        h.f64s(self.st.density.iter().copied());
+        h.f64s(self.st.stress.iter().flat_map(|s| [s.xx, s.yy, s.xy, s.zz]));
+        h.f64s(self.st.energy.iter().copied());
+        h.words(self.fr.mode.iter().map(|&m| m as u64));
+        h.f64s(self.fr.time.iter().copied());
+        for w in &self.walls {
+            h.vectors(&[w.displacement(), w.reaction()]);
+        }
+        h.0
+    }
     /// Mutable velocities (for imposing initial conditions after build).
     pub fn velocities_mut(&mut self) -> &mut [Vector] {
         &mut self.st.velocity
+    }
+}
+
+/// 64-bit FNV-1a over 64-bit words (for [`Simulation::state_digest`]).
+struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a {
+    fn word(&mut self, w: u64) {
+        for b in w.to_le_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn words(&mut self, w: impl IntoIterator<Item = u64>) {
+        w.into_iter().for_each(|w| self.word(w));
+    }
+    fn f64s(&mut self, v: impl IntoIterator<Item = f64>) {
+        self.words(v.into_iter().map(f64::to_bits));
+    }
+    fn vectors(&mut self, v: &[Vector]) {
+        self.f64s(v.iter().flat_map(|p| [p.x, p.y]));
     }
 }

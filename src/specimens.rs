@@ -173,7 +173,8 @@ impl Compression {
         self.height / self.rock.p_wave_speed()
     }
 
-    /// The particles, after PDSM (deleting the particles within r_d = radius·h of each fissure).
+    /// The particles, after PDSM (deleting the particles within r_d = radius·h of each fissure),
+    /// in Morton order ([`Specimen::sort_spatially`]).
     pub fn specimen(&self) -> Result<(Specimen, PdsmReport)> {
         let mut s =
             Specimen::rectangle(Vector::ZERO, Vector::new(self.width, self.height), self.dx)?;
@@ -183,6 +184,7 @@ impl Compression {
             let r = self.pdsm_radius_over_h * H_OVER_DX * self.dx;
             s.seed_fissures(&self.fissures, &Pdsm::new(r))?
         };
+        s.sort_spatially();
         Ok((s, report))
     }
 
@@ -194,7 +196,13 @@ impl Compression {
     /// Build the simulation with another fracture coupling.
     pub fn build_with_mask<M: KernelMask>(&self, mask: M) -> Result<(RockSim<M>, PdsmReport)> {
         let (specimen, report) = self.specimen()?;
-        let sim = platen_sim(
+        Ok((self.build_from(specimen, mask)?, report))
+    }
+
+    /// Build the simulation of this test around a specimen you prepared yourself (for example
+    /// [`Compression::specimen`] reordered, or with extra fissures), with coupling `mask`.
+    pub fn build_from<M: KernelMask>(&self, specimen: Specimen, mask: M) -> Result<RockSim<M>> {
+        platen_sim(
             specimen,
             self.rock,
             self.strength,
@@ -202,8 +210,7 @@ impl Compression {
             self.platen_speed,
             5.0 * self.transit_time(),
             self.viscosity,
-        )?;
-        Ok((sim, report))
+        )
     }
 }
 
@@ -555,12 +562,13 @@ impl Brazilian {
     pub fn transit_time(&self) -> f64 {
         self.diameter / self.rock.p_wave_speed()
     }
-    /// The flattened disc.
+    /// The flattened disc, in Morton order ([`Specimen::sort_spatially`]).
     pub fn specimen(&self) -> Result<Specimen> {
         let r = 0.5 * self.diameter;
         let flat = r * (0.5 * self.arc).cos();
         let mut s = Specimen::disc(Vector::ZERO, r, self.dx)?;
         s.retain(|x| x.y.abs() < flat);
+        s.sort_spatially();
         Ok(s)
     }
     /// Build the simulation with the default coupling.
@@ -726,11 +734,12 @@ impl Slope {
         Self::outline()[1].x / self.rock.p_wave_speed()
     }
 
-    /// The particles after PDSM.
+    /// The particles after PDSM, in Morton order ([`Specimen::sort_spatially`]).
     pub fn specimen(&self) -> Result<(Specimen, PdsmReport)> {
         let mut s = Specimen::polygon(&Self::outline(), self.dx)?;
         let r = H_OVER_DX * self.dx;
         let rep = s.seed_fissures(&self.joints, &Pdsm::new(r))?;
+        s.sort_spatially();
         Ok((s, rep))
     }
 

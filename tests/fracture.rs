@@ -158,13 +158,30 @@ fn pair_mask_conserves_momentum_through_fracture_and_row_mask_does_not() {
 }
 
 #[test]
-fn crack_pattern_is_identical_on_one_and_two_threads() {
-    let a = impact(PairMask, 1, 150);
-    let b = impact(PairMask, 2, 150);
+fn crack_pattern_and_full_state_are_identical_on_one_and_two_threads() {
+    let a = impact(PairMask, 1, 200);
+    let b = impact(PairMask, 2, 200);
+    // Every byte of the integrated state (x, v, ρ, S, failure modes and times, walls).
+    assert_eq!(a.state_digest(), b.state_digest());
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(a.densities()), bits(b.densities()));
+    let vel = |s: &Impact<PairMask>| {
+        s.velocities()
+            .iter()
+            .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(vel(&a), vel(&b));
+    let dev = |s: &Impact<PairMask>| {
+        s.deviatoric_stresses()
+            .iter()
+            .flat_map(|t| [t.xx, t.yy, t.xy, t.zz].map(f64::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(dev(&a), dev(&b));
     let (ma, mb) = (a.failure_modes().unwrap(), b.failure_modes().unwrap());
     assert!(ma.iter().filter(|m| m.is_failed()).count() > 50);
     assert_eq!(ma, mb);
-    let bits = |t: &[f64]| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(
         bits(a.failure_times().unwrap()),
         bits(b.failure_times().unwrap())
