@@ -38,6 +38,7 @@ fn main() -> Result<(), iksph::Error> {
         stop_below: 0.0,
         max_stress: 3.0 * dx,
         snapshots: true,
+        ..RunOptions::default()
     };
     let rec = slope.run(
         &mut sim,

@@ -41,9 +41,11 @@ pub mod neighbour;
 pub mod output;
 pub mod physics;
 pub mod scenarios;
+pub mod scene;
 pub mod setup;
 mod simulation;
 pub mod specimens;
+pub mod vtk;
 
 pub use error::{Error, Result};
 

@@ -243,8 +243,12 @@ fn platen_sim<M: KernelMask>(
 /// One sample of a loading run.
 #[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Sample {
+    /// Steps completed.
+    pub step: u64,
     /// Time \[s\].
     pub time: f64,
+    /// The last time step \[s\].
+    pub dt: f64,
     /// Nominal axial strain (compression-positive) or, for the slope, the overload factor.
     pub strain: f64,
     /// Nominal axial stress (compression-positive) \[Pa\], or the load per thickness \[N/m\] for
@@ -337,6 +341,10 @@ pub struct RunOptions {
     pub max_stress: f64,
     /// Take snapshots (costs a copy of the state per stage).
     pub snapshots: bool,
+    /// Stop after this many steps in total.
+    pub max_steps: u64,
+    /// Stop once the simulated time reaches this \[s\].
+    pub max_time: f64,
 }
 
 impl Default for RunOptions {
@@ -347,6 +355,8 @@ impl Default for RunOptions {
             stop_below: 0.6,
             max_stress: f64::INFINITY,
             snapshots: true,
+            max_steps: u64::MAX,
+            max_time: f64::INFINITY,
         }
     }
 }
@@ -406,6 +416,28 @@ where
     M: KernelMask,
     X: Effect,
 {
+    run_loading_with(sim, opts, measure, |s, _| {
+        observe(s);
+        true
+    })
+}
+
+/// [`run_loading`] with an observer that also sees the simulation after each sample (to write
+/// frames) and returns `false` to stop the run there (e.g. after an output error it keeps).
+pub fn run_loading_with<K, E, F, N, M, X>(
+    sim: &mut Simulation<K, E, F, N, M, X>,
+    opts: &RunOptions,
+    measure: impl Fn(&Simulation<K, E, F, N, M, X>) -> (f64, f64),
+    mut observe: impl FnMut(&Sample, &Simulation<K, E, F, N, M, X>) -> bool,
+) -> Result<Record>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: FailureCriterion,
+    N: NeighbourSearch,
+    M: KernelMask,
+    X: Effect,
+{
     let clock = std::time::Instant::now();
     let mut rec = Record {
         particles: sim.len(),
@@ -414,11 +446,14 @@ where
     let mut peak_snap: Option<Snapshot> = None;
     let mut post_taken = false;
     loop {
-        sim.run_steps(opts.sample_every)?;
+        let left = opts.max_steps.saturating_sub(sim.steps());
+        sim.run_steps(opts.sample_every.min(left))?;
         let (strain, stress) = measure(sim);
         let (tensile, shear) = failure_counts(sim.failure_modes());
         let s = Sample {
+            step: sim.steps(),
             time: sim.time(),
+            dt: sim.last_time_step(),
             strain,
             stress,
             tensile,
@@ -427,7 +462,7 @@ where
             strain_energy: sim.strain_energy(),
         };
         rec.samples.push(s);
-        observe(&s);
+        let go_on = observe(&s, sim);
         if rec.first_failure.is_none() && tensile + shear > 0 {
             let (modes, times) = (
                 sim.failure_modes().unwrap_or(&[]),
@@ -462,9 +497,12 @@ where
             rec.snapshots.push(snapshot(sim, "post-peak 85 %", s));
             post_taken = true;
         }
-        if (past_peak && stress < opts.stop_below * peak)
+        if !go_on
+            || (past_peak && stress < opts.stop_below * peak)
             || strain >= opts.max_strain
             || stress >= opts.max_stress
+            || sim.steps() >= opts.max_steps
+            || sim.time() >= opts.max_time
         {
             break;
         }
@@ -802,7 +840,8 @@ pub struct CurveLabels<'a> {
     pub y_scale: f64,
 }
 
-/// Write a run's pictures and tables into `dir`: `curve.csv`, `curve.png`, `failed.png` (failed
+/// Write a run's pictures and tables into `dir`: `history.csv` (step, time, Δt, strain,
+/// stress, failed counts by mode, kinetic and strain energy per sample), `curve.png`, `failed.png` (failed
 /// counts by mode), one `crack_<k>.png` per snapshot coloured by failure mode, `sigma_max.png`
 /// (maximum principal stress at the peak, like paper Fig. 11b) and `summary.json` with the given
 /// extra fields. Every file is written atomically. Returns the paths written.
@@ -824,7 +863,9 @@ pub fn write_report(
         .iter()
         .map(|s| {
             vec![
+                s.step as f64,
                 s.time,
+                s.dt,
                 s.strain,
                 s.stress,
                 s.tensile as f64,
@@ -834,11 +875,13 @@ pub fn write_report(
             ]
         })
         .collect();
-    let p = dir.join("curve.csv");
+    let p = dir.join("history.csv");
     write_csv(
         &p,
         &[
+            "step",
             "time_s",
+            "dt_s",
             "strain",
             "stress",
             "tensile",

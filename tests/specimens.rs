@@ -226,6 +226,7 @@ fn jointed_slope_fails_at_joint_tips_then_mobilises() {
         stop_below: 0.0,
         max_stress: 2.0 * slope.dx,
         snapshots: false,
+        ..RunOptions::default()
     };
     let rec = slope.run(&mut sim, &opts, |_| {}).unwrap();
     let ff = rec.first_failure.unwrap();

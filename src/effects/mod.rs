@@ -176,6 +176,58 @@ impl Effect for () {
     type Scratch = ();
 }
 
+/// An effect chosen at run time (e.g. gravity in a scene file): the hooks of `E` run only when
+/// `Some`. The constants are those of `E`, so each hook costs one predictable branch when `None`:
+/// fine for per-particle effects such as [`Gravity`]; a pair effect should be chosen at compile
+/// time instead (the scene runner dispatches those to a monomorphised tuple). Not for effects
+/// whose constants change what the solver itself integrates (`ENERGY`, `XSPH`): those act
+/// through the constants even when `None`.
+impl<E: Effect> Effect for Option<E> {
+    type Scratch = E::Scratch;
+    const PREPARE: bool = E::PREPARE;
+    const PAIR: bool = E::PAIR;
+    const FINISH: bool = E::FINISH;
+    const CONSTRAIN: bool = E::CONSTRAIN;
+    const ENERGY: bool = E::ENERGY;
+    const XSPH: bool = E::XSPH;
+    const NEEDS_W: bool = E::NEEDS_W;
+    const MASKED_PAIRS: bool = E::MASKED_PAIRS;
+    #[inline]
+    fn prepare(&self, p: &ParticleCtx, s: &mut Self::Scratch) {
+        if let Some(e) = self {
+            e.prepare(p, s);
+        }
+    }
+    #[inline]
+    fn pair(&self, c: &PairCtx, si: &Self::Scratch, sj: &Self::Scratch, acc: &mut PairAcc) {
+        if let Some(e) = self {
+            e.pair(c, si, sj, acc);
+        }
+    }
+    #[inline]
+    fn mirror_scratch(&self, s: &Self::Scratch, n: Vector) -> Self::Scratch {
+        match self {
+            Some(e) => e.mirror_scratch(s, n),
+            None => *s,
+        }
+    }
+    #[inline]
+    fn finish(&self, p: &ParticleCtx, a: &mut Vector) {
+        if let Some(e) = self {
+            e.finish(p, a);
+        }
+    }
+    #[inline]
+    fn constrain(&self, t: f64, x: &[Vector], v: &mut [Vector]) {
+        if let Some(e) = self {
+            e.constrain(t, x, v);
+        }
+    }
+    fn max_speed(&self) -> f64 {
+        self.as_ref().map_or(0.0, Effect::max_speed)
+    }
+}
+
 macro_rules! tuple_effect {
     ($($t:ident $idx:tt),+) => {
         impl<$($t: Effect),+> Effect for ($($t,)+) {

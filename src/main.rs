@@ -1,0 +1,320 @@
+//! `iksph`: run, check and start scene files without writing Rust.
+//!
+//! ```text
+//! iksph run SCENE [--out DIR] [--threads N]   run a scene, write pictures, curves and a ParaView series
+//! iksph check SCENE                           validate a scene and print what the run will be
+//! iksph new SPECIMEN [--output FILE]          write a starter scene for one of the examples
+//! ```
+//!
+//! Exit status: 0 on success, 1 when the simulation failed mid-run (what it wrote stays valid),
+//! 2 for a bad scene, a bad argument or an output folder that cannot be written (nothing is
+//! written then).
+
+use clap::{Parser, Subcommand};
+use iksph::scene::{Progress, RunError, Scene, SceneRunOptions, human_seconds};
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Crack propagation in rock with smoothed particle hydrodynamics (IKSPH, 2-D plane strain).
+///
+/// A scene file (TOML, units in the field names) describes the specimen, material, fissures,
+/// platens or gravity, effects, time step, stop conditions and outputs. Start from one of the
+/// paper's specimens with `iksph new single_flaw > my.toml`, check it with `iksph check my.toml`,
+/// and run it with `iksph run my.toml`. Every field is documented in docs/scenes.md.
+#[derive(Parser, Debug)]
+#[command(name = "iksph", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scene and write its outputs.
+    ///
+    /// Writes into DIR (default out/<scene name>): scene.toml (the exact scene that ran),
+    /// series.pvd and frames/frame_<step>.vtp (open series.pvd in ParaView: File > Open, Apply,
+    /// then colour by failure_mode, stress, sigma_1, …; use the "Point Gaussian" representation),
+    /// frames/crack_<step>.png (failure maps), history.csv (step, time, dt, strain, stress,
+    /// failed counts by mode, kinetic and strain energy), curve.png, failed.png,
+    /// crack_<k>_<stage>.png at first failure / peak / post-peak / end, sigma_max.png and
+    /// summary.json (peak, strain at peak, counts, wall time, particle-steps per second, state
+    /// digest). Every file is written atomically. Shows a progress bar with ETA on a terminal,
+    /// and a log line every 10 s otherwise.
+    Run {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Output folder [default: out/<scene name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: all cores]. Results are bitwise the same for any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scene and print what the run will be.
+    ///
+    /// Prints the particle count, smoothing length h, P-wave speed, the time step against its
+    /// stability limit, the estimated number of steps, memory and run time, the curve and the
+    /// effects that will be on. Exits 2 with the file, line and field of the first mistake.
+    Check {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Threads the run-time estimate assumes [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Write a starter scene for one of the examples.
+    ///
+    /// SPECIMEN is one of: single_flaw, two_flaws, flaw_array, intact_ucs, brazilian_disc,
+    /// jointed_slope, elastic_compression. The scene reproduces the example's library set-up
+    /// field for field (the tests check it gives the same result).
+    New {
+        /// Which example.
+        specimen: String,
+        /// Write to this file instead of standard output (refuses to overwrite).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            scene,
+            out,
+            threads,
+            quiet,
+        } => with_threads(threads, || run(scene, out, quiet)),
+        Command::Check { scene, threads } => with_threads(threads, || check(scene)),
+        Command::New { specimen, output } => new(&specimen, output),
+    }
+}
+
+fn with_threads(threads: Option<usize>, f: impl FnOnce() -> ExitCode + Send) -> ExitCode {
+    match threads {
+        Some(0) => {
+            eprintln!("error: --threads must be at least 1");
+            ExitCode::from(2)
+        }
+        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+            Ok(pool) => pool.install(f),
+            Err(e) => {
+                eprintln!("error: cannot start {n} threads: {e}");
+                ExitCode::from(2)
+            }
+        },
+        None => f(),
+    }
+}
+
+fn check(path: PathBuf) -> ExitCode {
+    let (scene, _) = match Scene::read(&path) {
+        Ok(s) => s,
+        Err(e) => return bad_scene(e),
+    };
+    match scene.plan() {
+        Ok(plan) => {
+            println!("{}: {}", path.display(), scene.name);
+            if !scene.description.is_empty() {
+                println!("{}", scene.description);
+            }
+            println!("{plan}");
+            ExitCode::SUCCESS
+        }
+        Err(mut e) => {
+            e.file = path.display().to_string();
+            bad_scene(e)
+        }
+    }
+}
+
+fn bad_scene(e: iksph::scene::SceneError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
+}
+
+fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool) -> ExitCode {
+    let (scene, text) = match Scene::read(&path) {
+        Ok(s) => s,
+        Err(e) => return bad_scene(e),
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+    let plan = match scene.plan() {
+        Ok(p) => p,
+        Err(mut e) => {
+            e.file = path.display().to_string();
+            return bad_scene(e);
+        }
+    };
+    if !quiet {
+        eprintln!(
+            "{}: {} particles, ≈ {} steps, ≈ {} on {} thread(s); writing to {}",
+            scene.name,
+            plan.particles,
+            plan.estimated_steps,
+            human_seconds(plan.estimated_seconds),
+            plan.threads,
+            out.display()
+        );
+    }
+    let mut reporter = Reporter::new(quiet);
+    let file = path.display().to_string();
+    let result = iksph::scene::run(
+        &scene,
+        &text,
+        &file,
+        &SceneRunOptions { out: out.clone() },
+        &mut |p| reporter.report(p),
+    );
+    reporter.finish();
+    match result {
+        Ok(outcome) => {
+            let peak = outcome.record.peak_sample();
+            let rec = &outcome.record;
+            let (_, yl, _, ys) = scene_curve_labels(&scene);
+            println!(
+                "{}: {} steps, peak {yl} {:.4} at step {}, {} tensile / {} shear failures at the end, {:.1} s ({:.3e} particle-steps/s)",
+                scene.name,
+                rec.steps,
+                peak.stress * ys,
+                peak.step,
+                rec.samples.last().map_or(0, |s| s.tensile),
+                rec.samples.last().map_or(0, |s| s.shear),
+                rec.wall_seconds,
+                rec.steps as f64 * outcome.particles as f64 / rec.wall_seconds.max(1e-9)
+            );
+            println!(
+                "wrote {} files to {} (state digest {:016x})",
+                outcome.files.len(),
+                out.display(),
+                outcome.state_digest
+            );
+            ExitCode::SUCCESS
+        }
+        Err(RunError::Scene(mut e)) => {
+            if e.file.is_empty() {
+                e.file = file;
+            }
+            bad_scene(e)
+        }
+        Err(e @ RunError::Output { .. }) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(e @ RunError::Simulation { .. }) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn scene_curve_labels(scene: &Scene) -> (&'static str, &'static str, f64, f64) {
+    scene
+        .plan()
+        .map(|p| p.curve.labels())
+        .unwrap_or(("x", "y", 1.0, 1.0))
+}
+
+/// Progress on stderr: a redrawn bar on a terminal, a plain line every 10 s otherwise.
+struct Reporter {
+    quiet: bool,
+    tty: bool,
+    last: f64,
+    drawn: bool,
+}
+
+impl Reporter {
+    fn new(quiet: bool) -> Self {
+        Self {
+            quiet,
+            tty: std::io::stderr().is_terminal(),
+            last: f64::NEG_INFINITY,
+            drawn: false,
+        }
+    }
+    fn report(&mut self, p: &Progress) {
+        let every = if self.tty { 0.2 } else { 10.0 };
+        if self.quiet || p.elapsed - self.last < every {
+            return;
+        }
+        self.last = p.elapsed;
+        let rate = p.sample.step as f64 / p.elapsed.max(1e-9);
+        let eta = if p.fraction > 0.0 {
+            human_seconds(p.elapsed * (1.0 - p.fraction) / p.fraction)
+        } else {
+            "unknown".into()
+        };
+        let failed = p.sample.tensile + p.sample.shear;
+        let mut err = std::io::stderr().lock();
+        if self.tty {
+            let width = 30;
+            let full = (p.fraction * width as f64).round() as usize;
+            let _ = write!(
+                err,
+                "\r[{}{}] {:5.1} %  step {}  {:.0} steps/s  {failed} failed  ETA {eta}   ",
+                "#".repeat(full.min(width)),
+                " ".repeat(width - full.min(width)),
+                100.0 * p.fraction,
+                p.sample.step,
+                rate
+            );
+            self.drawn = true;
+        } else {
+            let _ = writeln!(
+                err,
+                "step {} ({:.1} %), t = {:.4e} s, {:.0} steps/s, {failed} failed, ETA {eta}",
+                p.sample.step,
+                100.0 * p.fraction,
+                p.sample.time,
+                rate
+            );
+        }
+        let _ = err.flush();
+    }
+    fn finish(&self) {
+        if self.drawn {
+            eprintln!();
+        }
+    }
+}
+
+fn new(name: &str, output: Option<PathBuf>) -> ExitCode {
+    let Some(scene) = Scene::example(name) else {
+        eprintln!(
+            "error: unknown specimen {name:?}; choose one of: {}",
+            Scene::EXAMPLES.join(", ")
+        );
+        return ExitCode::from(2);
+    };
+    let text = format!(
+        "# iksph scene: {name}. Units are in the field names; every field is documented in\n# docs/scenes.md. Check with `iksph check FILE`, run with `iksph run FILE`.\n{}",
+        scene.to_toml()
+    );
+    match output {
+        None => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Some(path) => {
+            if path.exists() {
+                eprintln!("error: {} exists; not overwriting it", path.display());
+                return ExitCode::from(2);
+            }
+            match iksph::output::write_atomic(&path, text.as_bytes()) {
+                Ok(()) => {
+                    eprintln!("wrote {}", path.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write {}: {e}", path.display());
+                    ExitCode::from(2)
+                }
+            }
+        }
+    }
+}
