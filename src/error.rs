@@ -100,6 +100,34 @@ pub enum Error {
         /// Step number (0-based).
         step: u64,
     },
+    /// Two particles sit at (nearly) the same position in the input: closer than 10⁻⁶ Δx, where
+    /// the pair has no kernel gradient and can never separate.
+    #[error("particles {i} and {j} coincide (distance {distance} m)")]
+    CoincidentParticles {
+        /// Lower index.
+        i: usize,
+        /// Higher index.
+        j: usize,
+        /// Their distance [m].
+        distance: f64,
+    },
+    /// The clumping monitor ([`Builder::clumping_limit`](crate::Builder::clumping_limit)): two
+    /// particles came closer than the limit, the signature of the tensile instability.
+    #[error(
+        "particles {i} and {j} clumped to {distance} m (below the limit {limit} m) in step {step}"
+    )]
+    Clumping {
+        /// Lower index.
+        i: usize,
+        /// Higher index.
+        j: usize,
+        /// Their distance [m].
+        distance: f64,
+        /// The limit [m].
+        limit: f64,
+        /// Step number (0-based).
+        step: u64,
+    },
 }
 
 /// `Result` with the crate's [`Error`].

@@ -56,7 +56,7 @@ pub struct ReadmeDoctests;
 pub use material::{Elastic, Material};
 pub use math::{DIM, Matrix, Principal, Stress, Vector, at, outer};
 pub use setup::Specimen;
-pub use simulation::{Builder, MAX_COURANT, PassTimes, Simulation, TimeStep};
+pub use simulation::{Builder, MAX_COURANT, PairStatistics, PassTimes, Simulation, TimeStep};
 
 /// The names an embedding program usually needs.
 pub mod prelude {

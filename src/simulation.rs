@@ -79,6 +79,7 @@ pub struct Builder<K, E, F, N, M, X> {
     correction: bool,
     domain: Option<(Vector, Vector)>,
     skin_over_h: f64,
+    clump: Option<f64>,
 }
 
 /// The IKSPH solver: a 2-D plane-strain updated-Lagrangian SPH simulation of elastic–brittle
@@ -148,9 +149,25 @@ pub struct Simulation<
     cuts: Vec<Fissure>,
     cut_offsets: Vec<u32>,
     cut_ids: Vec<u32>,
+    /// Clumping limit \[m\] (monitor off when `None`).
+    clump: Option<f64>,
+    /// Neighbours within the support of each particle at build time.
+    n0: Vec<u32>,
 }
 
-/// Integrated per-particle state (SoA).
+/// What [`Simulation::pair_statistics`] measures over the current neighbour pairs.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PairStatistics {
+    /// Smallest distance between two particles \[m\] (∞ without pairs).
+    pub min_distance: f64,
+    /// The closest pair `(i, j)`, `i < j`.
+    pub closest: (usize, usize),
+    /// Smallest ratio, over particles that had neighbours at build time, of the neighbours
+    /// now within the kernel support to those at build time.
+    pub min_neighbour_ratio: f64,
+    /// The particle with that ratio.
+    pub fewest: usize,
+}
 #[derive(Clone, Debug, Default)]
 struct State {
     position: Vec<Vector>,
@@ -215,6 +232,7 @@ impl Simulation {
             correction: false,
             domain: None,
             skin_over_h: 0.1,
+            clump: None,
         }
     }
 }
@@ -243,6 +261,7 @@ where
             correction: self.correction,
             domain: self.domain,
             skin_over_h: self.skin_over_h,
+            clump: self.clump,
         }
     }
     /// Use another neighbour search.
@@ -260,6 +279,7 @@ where
             correction: self.correction,
             domain: self.domain,
             skin_over_h: self.skin_over_h,
+            clump: self.clump,
         }
     }
     /// Use another kernel mask (fracture coupling).
@@ -277,6 +297,7 @@ where
             correction: self.correction,
             domain: self.domain,
             skin_over_h: self.skin_over_h,
+            clump: self.clump,
         }
     }
     /// Set the optional effects (a tuple, e.g. `(ArtificialViscosity::new(1.0, 1.0)?, Gravity::new(g)?)`).
@@ -294,6 +315,7 @@ where
             correction: self.correction,
             domain: self.domain,
             skin_over_h: self.skin_over_h,
+            clump: self.clump,
         }
     }
     /// Use a single material (id 0) for every particle.
@@ -321,6 +343,7 @@ where
             correction: self.correction,
             domain: self.domain,
             skin_over_h: self.skin_over_h,
+            clump: self.clump,
         }
     }
     /// Smoothing length as a multiple of the particle spacing, `h = ratio · Δx`, in \[1, 2\]
@@ -345,6 +368,16 @@ where
         self.correction = on;
         self
     }
+    /// Clumping monitor: after every step, if two particles are closer than
+    /// `min_distance_over_dx · Δx`, the step returns [`Error::Clumping`] naming them (the
+    /// tensile instability pairs particles up long before values go non-finite; PHYSICS.md C4).
+    /// Off by default; when on it costs one pass over the neighbour pairs per step. Must lie in
+    /// (0, 1).
+    pub fn clumping_limit(mut self, min_distance_over_dx: f64) -> Self {
+        self.clump = Some(min_distance_over_dx);
+        self
+    }
+
     /// Verlet skin as a multiple of h (default 0.1): the neighbour list is built with radius
     /// `2h + skin` and reused until twice the largest displacement exceeds the skin; 0 rebuilds
     /// every step. Results do not depend on it beyond round-off (the order of the sums changes).
@@ -564,7 +597,29 @@ where
             cuts: sp.cuts,
             cut_offsets,
             cut_ids,
+            clump: None,
+            n0: Vec::new(),
         };
+        if let Some(f) = self.clump {
+            in_range(
+                "clumping_limit",
+                f,
+                f64::MIN_POSITIVE,
+                1.0,
+                "the clumping limit is a fraction of dx in (0, 1)",
+            )?;
+            sim.clump = Some(f * dx);
+        }
+        sim.update_neighbours();
+        sim.n0 = sim.neighbour_counts();
+        let first = sim.pair_statistics();
+        if first.min_distance < 1e-6 * dx {
+            return Err(Error::CoincidentParticles {
+                i: first.closest.0,
+                j: first.closest.1,
+                distance: first.min_distance,
+            });
+        }
         sim.update_signal_speed();
         if let TimeStep::Fixed(dt) = sim.time_step {
             let limit = sim.stable_time_step();
@@ -801,7 +856,19 @@ where
             self.failure_pass();
         }
         clock.lap(&mut self.profile, |p| &mut p.failure);
-        let health = self.check_health();
+        let mut health = self.check_health();
+        if let (Ok(()), Some(limit)) = (&health, self.clump) {
+            let st = self.pair_statistics();
+            if st.min_distance < limit {
+                health = Err(Error::Clumping {
+                    i: st.closest.0,
+                    j: st.closest.1,
+                    distance: st.min_distance,
+                    limit,
+                    step,
+                });
+            }
+        }
         clock.lap(&mut self.profile, |p| &mut p.health);
         health.map_err(|e| match e {
             Error::NonFinite {
@@ -1107,11 +1174,7 @@ where
     /// left these passes serial at 5 000 particles, ≈ 18 % of the step on one thread).
     #[inline]
     fn min_elems(&self) -> usize {
-        if self.st.position.len() < SERIAL_BELOW {
-            usize::MAX
-        } else {
-            SERIAL_BELOW
-        }
+        elems_floor(self.st.position.len())
     }
 
     #[inline]
@@ -1712,9 +1775,90 @@ where
         }
         h.0
     }
+    /// Neighbours of each particle within the kernel support (from the current list).
+    fn neighbour_counts(&self) -> Vec<u32> {
+        let (x, r2, nl) = (&self.st.position, self.support * self.support, &self.nl);
+        (0..self.len())
+            .into_par_iter()
+            .with_min_len(elems_floor(self.len()))
+            .map(|i| {
+                let xi = x[i];
+                nl.row(i)
+                    .iter()
+                    .filter(|&&j| (xi - x[j as usize]).length_squared() < r2)
+                    .count() as u32
+            })
+            .collect()
+    }
+
+    /// Closest pair and neighbour loss over the current neighbour list (one parallel pass over
+    /// the pairs; exact, so the same on any thread count). The tensile instability shows as
+    /// pairs closing to a fraction of Δx and particles losing their neighbours (PHYSICS.md C4).
+    pub fn pair_statistics(&self) -> PairStatistics {
+        let x = &self.st.position;
+        let r2 = self.support * self.support;
+        let (n0, nl) = (&self.n0, &self.nl);
+        let none = (
+            f64::INFINITY,
+            usize::MAX,
+            usize::MAX,
+            f64::INFINITY,
+            usize::MAX,
+        );
+        let better = |a: (f64, usize, usize, f64, usize), b: (f64, usize, usize, f64, usize)| {
+            let close = if (b.0, b.1, b.2) < (a.0, a.1, a.2) {
+                (b.0, b.1, b.2)
+            } else {
+                (a.0, a.1, a.2)
+            };
+            let few = if (b.3, b.4) < (a.3, a.4) {
+                (b.3, b.4)
+            } else {
+                (a.3, a.4)
+            };
+            (close.0, close.1, close.2, few.0, few.1)
+        };
+        let (d, i, j, ratio, fewest) = (0..self.len())
+            .into_par_iter()
+            .with_min_len(elems_floor(self.len()))
+            .map(|i| {
+                let xi = x[i];
+                let (mut best, mut bj, mut count) = (f64::INFINITY, usize::MAX, 0u32);
+                for &j in nl.row(i) {
+                    let d2 = (xi - x[j as usize]).length_squared();
+                    count += u32::from(d2 < r2);
+                    if (j as usize) > i && d2 < best {
+                        (best, bj) = (d2, j as usize);
+                    }
+                }
+                let ratio = match n0.get(i) {
+                    Some(&n) if n > 0 => count as f64 / n as f64,
+                    _ => f64::INFINITY,
+                };
+                (best.sqrt(), i, bj, ratio, i)
+            })
+            .reduce(|| none, better);
+        PairStatistics {
+            min_distance: d,
+            closest: (i, j),
+            min_neighbour_ratio: ratio,
+            fewest,
+        }
+    }
+
     /// Mutable velocities (for imposing initial conditions after build).
     pub fn velocities_mut(&mut self) -> &mut [Vector] {
         &mut self.st.velocity
+    }
+}
+
+/// Smallest number of elements per parallel job of an element-wise pass over `n` particles.
+#[inline]
+fn elems_floor(n: usize) -> usize {
+    if n < SERIAL_BELOW {
+        usize::MAX
+    } else {
+        SERIAL_BELOW
     }
 }
 

@@ -1,0 +1,58 @@
+//! What a scene does not ask for costs nothing: one step of the single-flaw scene (Δx 1.25 mm,
+//! 3 172 particles) as dispatched by the scene runner, with the effects the scene names:
+//! `scene/elastic` (no failure, no effects), `scene/default` (the scene file: viscosity, crack
+//! contact, Mohr–Coulomb), `scene/all` (also artificial stress and XSPH). Each runs the
+//! monomorphised type the scene dispatches to; compare the medians as ratios within one run.
+//!
+//! Run: `cargo bench --bench scene`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use iksph::scene::{
+    ArtificialStressSpec, CriterionKind, EffectsSpec, Scene, XsphSpec, with_simulation,
+};
+
+fn scene() -> Scene {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/single_flaw.toml");
+    let (mut s, _) = Scene::read(std::path::Path::new(path)).expect("scene");
+    s.specimen.dx_m = 1.25e-3;
+    s
+}
+
+fn bench(c: &mut Criterion, name: &str, s: &Scene) {
+    with_simulation(s, |sim| {
+        sim.run_steps(20).unwrap();
+        c.bench_function(&format!("scene/{name}"), |b| {
+            b.iter(|| sim.run_steps(1).unwrap())
+        });
+    })
+    .expect("valid scene");
+}
+
+fn scenes(c: &mut Criterion) {
+    let default = scene();
+    let mut elastic = default.clone();
+    elastic.failure.criterion = CriterionKind::None;
+    elastic.failure.cohesion_pa = None;
+    elastic.failure.friction_angle_deg = None;
+    elastic.failure.tensile_strength_pa = None;
+    elastic.effects = EffectsSpec::default();
+    let mut all = default.clone();
+    all.effects.artificial_stress = Some(ArtificialStressSpec {
+        epsilon: 0.3,
+        exponent: 4,
+    });
+    all.effects.xsph = Some(XsphSpec { epsilon: 0.5 });
+    bench(c, "elastic", &elastic);
+    bench(c, "default", &default);
+    bench(c, "all", &all);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .sample_size(30)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = scenes
+}
+criterion_main!(benches);
