@@ -67,6 +67,19 @@ pub struct SceneError {
     pub message: String,
 }
 
+impl SceneError {
+    /// An error about `field` not (yet) located in a file (line and column 0).
+    pub fn unlocated(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            file: String::new(),
+            line: 0,
+            column: 0,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
 /// A scene as read from TOML. See the module docs and `docs/scenes.md`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -665,13 +678,7 @@ impl Scene {
     /// Check every value and build the parts of the simulation (specimen after PDSM, walls,
     /// material, effects settings, stop options) without running it.
     pub fn build(&self) -> Result<Built, SceneError> {
-        build::build(self).map_err(|(field, message)| SceneError {
-            file: String::new(),
-            line: 0,
-            column: 0,
-            field,
-            message,
-        })
+        build::build(self).map_err(|(field, message)| SceneError::unlocated(field, message))
     }
 
     /// What the run will be: particle count, h, wave speed, time step, steps, memory and time.

@@ -238,13 +238,7 @@ impl Levels<'_> {
 /// A library error while building a validated scene's simulation (should not happen: the
 /// scene checks come first), as a scene error.
 fn build_error(e: crate::Error) -> SceneError {
-    SceneError {
-        file: String::new(),
-        line: 0,
-        column: 0,
-        field: "(scene)".into(),
-        message: e.to_string(),
-    }
+    SceneError::unlocated("(scene)", e.to_string())
 }
 
 /// Build the simulation a scene runs with and hand it to `f` behind [`SceneStepper`] (for tests
