@@ -7,6 +7,11 @@
 //!
 //! Flags: `--dx`, `--rate <m/s>`, `--coupling degrade|pair|row`, `--out <dir>`.
 //!
+//! What the flags cost and buy (docs/accuracy-cost.md): `--dx 1e-3` is ≈ 6× faster than the
+//! default 0.5 mm and within 0.8 % of the reference (0.5 mm: +6.3 %; 2 mm: +29 %); a 2× faster
+//! `--rate` halves the time and moves the peak by < 2 points; `--coupling pair` / `row` raise
+//! the peak by 3 / 7 points at 2 mm.
+//!
 //! Run: `cargo run --release --example brazilian_disc`
 mod common;
 use iksph::mask::KernelMask;

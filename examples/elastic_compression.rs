@@ -11,6 +11,11 @@
 //! `--no-correction` (switch the kernel-gradient correction off: measured −4.7 % modulus at
 //! Δx = 1 mm instead of −2.5 %, see docs/validation.md), `--out <dir>`.
 //!
+//! What the flags cost and buy (docs/accuracy-cost.md, plane-strain modulus): halving `--dx`
+//! costs ≈ 6× the time for ≈ 1–2 points of modulus error (1.25 mm: 5.5 %, 0.625 mm: 3.6 % without
+//! the correction); `--no-correction` costs nothing in time and doubles the error (2.95 → 5.48 %
+//! at 1.25 mm).
+//!
 //! Run: `cargo run --release --example elastic_compression`
 use iksph::prelude::*;
 use iksph::scenarios::{axial_stress_strain, compression_platens, least_squares_slope, x_extent};

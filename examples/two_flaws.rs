@@ -9,6 +9,11 @@
 //!
 //! Flags: as `single_flaw` (`--dx`, `--rate`, `--coupling`, `--out`).
 //!
+//! What the flags cost and buy (measured on the intact UCS, docs/accuracy-cost.md): `--dx
+//! 1.25e-3` is ≈ 6× faster than the default 0.625 mm for 2.8 % instead of 1.9 % UCS error
+//! (`--dx 2.5e-3`: ≈ 35× faster, 5.1 %); a 2× faster `--rate` halves the time and moves the
+//! UCS by < 1 point; `--coupling pair` / `row` over-predict the UCS by 11 % / 20 % at 2.5 mm.
+//!
 //! Run: `cargo run --release --example two_flaws`
 mod common;
 

@@ -40,6 +40,7 @@ mod math;
 pub mod neighbour;
 pub mod output;
 pub mod physics;
+pub mod reference;
 pub mod scenarios;
 pub mod scene;
 pub mod setup;
