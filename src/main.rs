@@ -54,6 +54,9 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+        /// Refuse a scene whose step estimate (`iksph check`) exceeds this many steps.
+        #[arg(long, default_value_t = 100_000_000)]
+        max_steps: u64,
     },
     /// Validate a scene and print what the run will be.
     ///
@@ -89,7 +92,8 @@ fn main() -> ExitCode {
             out,
             threads,
             quiet,
-        } => with_threads(threads, || run(scene, out, quiet)),
+            max_steps,
+        } => with_threads(threads, || run(scene, out, quiet, max_steps)),
         Command::Check { scene, threads } => with_threads(threads, || check(scene)),
         Command::New { specimen, output } => new(&specimen, output),
     }
@@ -138,7 +142,7 @@ fn bad_scene(e: iksph::scene::SceneError) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool) -> ExitCode {
+fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> ExitCode {
     let (scene, text) = match Scene::read(&path) {
         Ok(s) => s,
         Err(e) => return bad_scene(e),
@@ -151,6 +155,15 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool) -> ExitCode {
             return bad_scene(e);
         }
     };
+    if plan.estimated_steps > max_steps {
+        eprintln!(
+            "error: {}: the run may take ≤ {} steps (bounded by {}), more than --max-steps {max_steps}; nothing was written",
+            path.display(),
+            plan.estimated_steps,
+            plan.steps_from
+        );
+        return ExitCode::from(2);
+    }
     if !quiet {
         eprintln!(
             "{}: {} particles, ≈ {} steps, ≈ {} on {} thread(s); writing to {}",

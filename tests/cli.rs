@@ -367,3 +367,34 @@ fn help_on_every_command() {
     let run = String::from_utf8(iksph(&["run", "--help"]).stdout).unwrap();
     assert!(run.contains("ParaView") && run.contains("--threads"));
 }
+
+#[test]
+fn scene_needing_more_memory_than_the_machine_has_is_refused_up_front() {
+    refused(
+        "dx_m = 0.002",
+        "dx_m = 1e-7",
+        7,
+        "specimen.dx_m",
+        "GB available",
+    );
+}
+
+#[test]
+fn scene_needing_more_steps_than_the_limit_is_refused_up_front() {
+    let case = Case::new(GOOD);
+    let out = iksph(&[
+        "run",
+        case.scene().to_str().unwrap(),
+        "--out",
+        case.out().to_str().unwrap(),
+        "--max-steps",
+        "100",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("≤ 200 steps") && err.contains("--max-steps 100"),
+        "{err}"
+    );
+    assert!(!case.out().exists());
+}

@@ -727,20 +727,37 @@ fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
     }
 }
 
-/// Refuse lattices beyond 10⁸ particles before allocating them (the memory check of
-/// `iksph check` refines this).
+/// Refuse, before allocating anything, a lattice whose run would need more memory than the
+/// machine has available (`MemAvailable` of /proc/meminfo; 16 GB where that cannot be read),
+/// with the estimate.
 fn small_enough(w: f64, h: f64, dx: f64) -> Check<()> {
     let n = (w / dx) * (h / dx);
-    if n > 1e8 {
+    let need = n * BYTES_PER_PARTICLE as f64 + 20e6;
+    let have = available_memory();
+    if !(need <= 0.8 * have) {
         return bad(
             "specimen.dx_m",
             format!(
-                "would give ≈ {n:.2e} particles ({:.0} GB); use a larger spacing",
-                n * BYTES_PER_PARTICLE as f64 / 1e9
+                "would give ≈ {n:.2e} particles and need ≈ {:.2} GB ({} B per particle), more than 80 % of the {:.2} GB available; use a larger spacing",
+                need / 1e9,
+                BYTES_PER_PARTICLE,
+                have / 1e9
             ),
         );
     }
     Ok(())
+}
+
+/// Bytes of memory available to a new run.
+pub(super) fn available_memory() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
+            let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kib * 1024.0)
+        })
+        .unwrap_or(16e9)
 }
 
 fn fissure(field: &str, f: &FissureSpec) -> Check<Fissure> {
