@@ -734,7 +734,7 @@ fn small_enough(w: f64, h: f64, dx: f64) -> Check<()> {
     let n = (w / dx) * (h / dx);
     let need = n * BYTES_PER_PARTICLE as f64 + 20e6;
     let have = available_memory();
-    if !(need <= 0.8 * have) {
+    if need.is_nan() || need > 0.8 * have {
         return bad(
             "specimen.dx_m",
             format!(
