@@ -67,13 +67,13 @@ fn main() {
         let _ = writeln!(doc, "## {}\n", p.name());
         let _ = writeln!(
             doc,
-            "| knob | particles | L/Δx | value | reference | error | seconds | Pareto |\n|---|---|---|---|---|---|---|---|"
+            "| knob | particles | L/Δx | value | reference | error | seconds | E_kin/E_strain to peak | Pareto |\n|---|---|---|---|---|---|---|---|---|"
         );
         for (i, r) in mine.iter().enumerate() {
             let o = &r.outcome;
             let _ = writeln!(
                 doc,
-                "| {} | {} | {:.0} | {:.5e} | {:.5e} | {:.2} % | {:.2} | {} |",
+                "| {} | {} | {:.0} | {:.5e} | {:.5e} | {:.2} % | {:.2} | {} | {} |",
                 knob_text(r),
                 o.particles,
                 p.length() / r.knobs.dx,
@@ -81,6 +81,8 @@ fn main() {
                 o.reference,
                 100.0 * o.error,
                 o.seconds,
+                o.kinetic_ratio
+                    .map_or("–".to_string(), |k| format!("{k:.3}")),
                 if front.contains(&i) { "✓" } else { "" }
             );
         }

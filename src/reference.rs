@@ -95,6 +95,9 @@ pub struct Outcome {
     pub particles: usize,
     /// Steps.
     pub steps: u64,
+    /// Largest kinetic / strain energy up to the peak (the quasi-static check of the strength
+    /// problems; `None` for the elastic ones).
+    pub kinetic_ratio: Option<f64>,
 }
 
 impl Outcome {
@@ -106,7 +109,12 @@ impl Outcome {
             seconds: clock.elapsed().as_secs_f64(),
             particles,
             steps,
+            kinetic_ratio: None,
         }
+    }
+    fn with_kinetic_ratio(mut self, rec: &crate::specimens::Record) -> Self {
+        self.kinetic_ratio = Some(rec.max_kinetic_ratio_to_peak());
+        self
     }
 }
 
@@ -333,7 +341,8 @@ fn strength_run<M: KernelMask>(
         clock,
         sim.len(),
         sim.steps(),
-    ))
+    )
+    .with_kinetic_ratio(&rec))
 }
 
 fn strength_options() -> RunOptions {
@@ -378,6 +387,7 @@ pub fn brazilian(k: &Knobs) -> Result<Outcome> {
             n,
             steps,
         )
+        .with_kinetic_ratio(&rec)
     };
     match k.coupling {
         CouplingChoice::Degrade => {
@@ -489,7 +499,7 @@ pub fn sweep(quick: bool, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
             (Problem::PWave, true) => &[2e-3, 1e-3],
             (Problem::Modulus, false) => &[2.5e-3, 1.25e-3, 0.625e-3, 0.3125e-3],
             (Problem::Modulus, true) => &[2.5e-3, 1.25e-3],
-            (Problem::Plate, false) => &[4e-3, 2e-3, 1e-3],
+            (Problem::Plate, false) => &[8e-3, 4e-3, 2e-3, 1e-3],
             (Problem::Plate, true) => &[4e-3],
             (Problem::Ucs, false) => &[5e-3, 2.5e-3, 1.25e-3, 0.625e-3],
             (Problem::Ucs, true) => &[5e-3],
@@ -499,7 +509,13 @@ pub fn sweep(quick: bool, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
         for &dx in levels {
             push(p, "resolution", Knobs::at(dx))?;
         }
-        let mid = Knobs::at(levels[levels.len().min(2) - 1]);
+        // The knobs vary at the second level (the plate: at H/Δx 10, its criterion's resolution).
+        let mid_index = if p == Problem::Plate && levels.len() > 2 {
+            2
+        } else {
+            levels.len().min(2) - 1
+        };
+        let mid = Knobs::at(levels[mid_index]);
         match p {
             Problem::PWave | Problem::Modulus | Problem::Plate => {
                 let ratios: &[f64] = if quick { &[1.5] } else { &[1.0, 1.5, 2.0] };
