@@ -189,7 +189,7 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
         Ok(outcome) => {
             let peak = outcome.record.peak_sample();
             let rec = &outcome.record;
-            let (_, yl, _, ys) = scene_curve_labels(&scene);
+            let (_, yl, _, ys) = plan.curve.labels();
             println!(
                 "{}: {} steps, peak {yl} {:.4} at step {}, {} tensile / {} shear failures at the end, {:.1} s ({:.3e} particle-steps/s)",
                 scene.name,
@@ -224,13 +224,6 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
             ExitCode::from(1)
         }
     }
-}
-
-fn scene_curve_labels(scene: &Scene) -> (&'static str, &'static str, f64, f64) {
-    scene
-        .plan()
-        .map(|p| p.curve.labels())
-        .unwrap_or(("x", "y", 1.0, 1.0))
 }
 
 /// Progress on stderr: a redrawn bar on a terminal, a plain line every 10 s otherwise.
