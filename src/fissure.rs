@@ -173,8 +173,10 @@ impl Specimen {
         }
         // Grid of particle indices, cell size r.
         let (lo, hi) = self.bounds();
-        let nx = (((hi.x - lo.x) / r).floor() as usize + 1).min(1 << 14);
-        let ny = (((hi.y - lo.y) / r).floor() as usize + 1).min(1 << 14);
+        // At most 2¹⁴ cells per side, computed in f64 so that a tiny radius cannot overflow the
+        // count (found by tests/fuzz_scene.rs: r = 1e-300 wrapped `usize::MAX + 1` to 0).
+        let cells = |extent: f64| (extent / r).floor().clamp(0.0, 16383.0) as usize + 1;
+        let (nx, ny) = (cells(hi.x - lo.x), cells(hi.y - lo.y));
         let cell = |p: Vector| {
             let c = ((p - lo) / r).floor();
             (

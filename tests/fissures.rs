@@ -186,3 +186,12 @@ fn a_cut_carries_no_tension() {
         "tension across the cut: {with_cut:e} vs {without:e}"
     );
 }
+
+/// A PDSM radius so small that the cell count would overflow is handled (found by fuzzing).
+#[test]
+fn tiny_pdsm_radius_does_not_overflow_the_grid() {
+    let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+    let f = Fissure::centred(Vector::splat(0.005), 0.004, 0.3).unwrap();
+    // No particle lies within 1e-300 m of the fissure: a typed error, not a panic.
+    assert!(s.seed_fissures(&[f], &Pdsm::new(1e-300)).is_err());
+}
