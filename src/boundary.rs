@@ -117,6 +117,13 @@ impl Wall {
         self.displacement += d;
     }
 
+    /// Put back the moving state saved in a checkpoint.
+    pub(crate) fn restore(&mut self, point: Vector, displacement: Vector, reaction: Vector) {
+        self.point = point;
+        self.displacement = displacement;
+        self.reaction = reaction;
+    }
+
     pub(crate) fn set_reaction(&mut self, r: Vector) {
         self.reaction = r;
     }

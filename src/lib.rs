@@ -28,6 +28,7 @@
 #![forbid(unsafe_code)]
 
 pub mod boundary;
+pub mod checkpoint;
 pub mod effects;
 pub mod eos;
 mod error;

@@ -2,18 +2,19 @@
 //!
 //! ```text
 //! iksph run SCENE [--out DIR] [--threads N]   run a scene, write pictures, curves and a ParaView series
+//! iksph run --resume DIR                      continue an interrupted run from its checkpoint
 //! iksph check SCENE                           validate a scene and print what the run will be
 //! iksph new SPECIMEN [--output FILE]          write a starter scene for one of the examples
 //! ```
 //!
 //! Exit status: 0 on success, 1 when the simulation failed mid-run (what it wrote stays valid),
-//! 2 for a bad scene, a bad argument or an output folder that cannot be written (nothing is
-//! written then).
+//! 2 for a bad scene, a bad argument, an output folder that cannot be written or a checkpoint
+//! that cannot be resumed from (nothing is written then).
 
 use clap::{Parser, Subcommand};
-use iksph::scene::{Progress, RunError, Scene, SceneRunOptions, human_seconds};
+use iksph::scene::{Pause, Progress, RunError, Scene, SceneRunOptions, human_seconds};
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Crack propagation in rock with smoothed particle hydrodynamics (IKSPH, 2-D plane strain).
@@ -42,12 +43,24 @@ enum Command {
     /// summary.json (peak, strain at peak, counts, wall time, particle-steps per second, state
     /// digest). Every file is written atomically. Shows a progress bar with ETA on a terminal,
     /// and a log line every 10 s otherwise.
+    ///
+    /// While it runs, DIR/checkpoint.bin is rewritten by the scene's checkpoint schedule
+    /// ([output] checkpoint_every_steps, checkpoint_every_minutes; default every 10 minutes).
+    /// After a crash, a kill or a power cut, `iksph run --resume DIR` continues from it and
+    /// writes bitwise the same files as an uninterrupted run (but for the wall-clock fields of
+    /// summary.json). A damaged checkpoint, or one from another scene or another iksph
+    /// version, is refused with nothing written.
     Run {
-        /// The scene file (TOML).
-        scene: PathBuf,
+        /// The scene file (TOML); not with --resume, which uses DIR/scene.toml.
+        #[arg(required_unless_present = "resume", conflicts_with = "resume")]
+        scene: Option<PathBuf>,
         /// Output folder [default: out/<scene name>].
-        #[arg(long)]
+        #[arg(long, conflicts_with = "resume")]
         out: Option<PathBuf>,
+        /// Continue the interrupted run in DIR from DIR/checkpoint.bin (from the start when it
+        /// stopped before its first checkpoint).
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
         /// Worker threads [default: all cores]. Results are bitwise the same for any count.
         #[arg(long)]
         threads: Option<usize>,
@@ -90,10 +103,18 @@ fn main() -> ExitCode {
         Command::Run {
             scene,
             out,
+            resume,
             threads,
             quiet,
             max_steps,
-        } => with_threads(threads, || run(scene, out, quiet, max_steps)),
+        } => with_threads(threads, || {
+            let (path, out, resume) = match (scene, resume) {
+                (_, Some(dir)) => (dir.join("scene.toml"), Some(dir), true),
+                (Some(scene), None) => (scene, out, false),
+                (None, None) => unreachable!("clap requires SCENE or --resume"),
+            };
+            run(path, out, resume, quiet, max_steps)
+        }),
         Command::Check { scene, threads } => with_threads(threads, || check(scene)),
         Command::New { specimen, output } => new(&specimen, output),
     }
@@ -142,7 +163,41 @@ fn bad_scene(e: iksph::scene::SceneError) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> ExitCode {
+/// `IKSPH_PAUSE=after-step:N|in-checkpoint:K`: a testing aid for crash safety. The run stops
+/// at that point, prints `iksph: paused …` on stderr and waits to be killed
+/// (tests/checkpoint.rs; docs/reliability.md).
+fn pause_point() -> Result<Option<Pause>, String> {
+    match std::env::var("IKSPH_PAUSE") {
+        Ok(v) => v.parse().map(Some).map_err(|e| format!("IKSPH_PAUSE: {e}")),
+        Err(_) => Ok(None),
+    }
+}
+
+fn wait_to_be_killed(at: &str) {
+    eprintln!("iksph: paused {at}");
+    loop {
+        std::thread::sleep(std::time::Duration::from_secs(3600));
+    }
+}
+
+fn run(path: PathBuf, out: Option<PathBuf>, resume: bool, quiet: bool, max_steps: u64) -> ExitCode {
+    let pause = match pause_point() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if resume && !path.exists() {
+        eprintln!(
+            "error: cannot resume: {} does not exist (is {} a run's output folder?)",
+            path.display(),
+            path.parent()
+                .map_or(path.clone(), Path::to_path_buf)
+                .display()
+        );
+        return ExitCode::from(2);
+    }
     let (scene, text) = match Scene::read(&path) {
         Ok(s) => s,
         Err(e) => return bad_scene(e),
@@ -164,6 +219,9 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
         );
         return ExitCode::from(2);
     }
+    if !quiet && resume {
+        eprintln!("{}: resuming the run in {}", scene.name, out.display());
+    }
     if !quiet {
         eprintln!(
             "{}: {} particles, ≈ {} steps, ≈ {} on {} thread(s); writing to {}",
@@ -181,7 +239,12 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
         &scene,
         &text,
         &file,
-        &SceneRunOptions { out: out.clone() },
+        &SceneRunOptions {
+            resume,
+            pause,
+            on_pause: wait_to_be_killed,
+            ..SceneRunOptions::new(&out)
+        },
         &mut |p| reporter.report(p),
     );
     reporter.finish();
@@ -201,6 +264,11 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
                 rec.wall_seconds,
                 rec.steps as f64 * outcome.particles as f64 / rec.wall_seconds.max(1e-9)
             );
+            match outcome.resumed_from {
+                Some(step) => println!("resumed from the checkpoint at step {step}"),
+                None if resume => println!("no checkpoint was written before: ran from step 0"),
+                None => {}
+            }
             println!(
                 "wrote {} files to {} (state digest {:016x})",
                 outcome.files.len(),
@@ -215,7 +283,9 @@ fn run(path: PathBuf, out: Option<PathBuf>, quiet: bool, max_steps: u64) -> Exit
             }
             bad_scene(e)
         }
-        Err(e @ RunError::Output { .. }) => {
+        Err(
+            e @ (RunError::Output { .. } | RunError::Checkpoint(_) | RunError::Finished { .. }),
+        ) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
@@ -232,6 +302,8 @@ struct Reporter {
     tty: bool,
     last: f64,
     drawn: bool,
+    /// (fraction, elapsed) at the first report: the ETA extrapolates this process's pace.
+    first: Option<(f64, f64)>,
 }
 
 impl Reporter {
@@ -241,17 +313,19 @@ impl Reporter {
             tty: std::io::stderr().is_terminal(),
             last: f64::NEG_INFINITY,
             drawn: false,
+            first: None,
         }
     }
     fn report(&mut self, p: &Progress) {
+        let (f0, t0) = *self.first.get_or_insert((p.fraction, p.elapsed));
         let every = if self.tty { 0.2 } else { 10.0 };
         if self.quiet || p.elapsed - self.last < every {
             return;
         }
         self.last = p.elapsed;
-        let rate = p.sample.step as f64 / p.elapsed.max(1e-9);
-        let eta = if p.fraction > 0.0 {
-            human_seconds(p.elapsed * (1.0 - p.fraction) / p.fraction)
+        let rate = (p.sample.step - p.start_step) as f64 / p.elapsed.max(1e-9);
+        let eta = if p.fraction > f0 {
+            human_seconds((p.elapsed - t0) * (1.0 - p.fraction) / (p.fraction - f0))
         } else {
             "unknown".into()
         };

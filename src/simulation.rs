@@ -26,6 +26,7 @@
 //! result is bitwise independent of the thread count.
 
 use crate::boundary::{Wall, WallGeometry};
+use crate::checkpoint::Fnv1a;
 use crate::effects::{Effect, PairAcc, PairCtx, ParticleCtx};
 use crate::eos::{EquationOfState, MieGruneisen};
 use crate::error::{Error, Result, in_range};
@@ -40,6 +41,8 @@ use crate::physics::jaumann_update;
 use crate::setup::Specimen;
 use rayon::iter::Either;
 use rayon::prelude::*;
+
+mod persist;
 
 /// Largest accepted Courant number `dt · max_i (c_i + |v_i|)/h` of a fixed time step.
 pub const MAX_COURANT: f64 = 0.5;
@@ -1859,31 +1862,5 @@ fn elems_floor(n: usize) -> usize {
         usize::MAX
     } else {
         SERIAL_BELOW
-    }
-}
-
-/// 64-bit FNV-1a over 64-bit words (for [`Simulation::state_digest`]).
-struct Fnv1a(u64);
-
-impl Default for Fnv1a {
-    fn default() -> Self {
-        Self(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv1a {
-    fn word(&mut self, w: u64) {
-        for b in w.to_le_bytes() {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    fn words(&mut self, w: impl IntoIterator<Item = u64>) {
-        w.into_iter().for_each(|w| self.word(w));
-    }
-    fn f64s(&mut self, v: impl IntoIterator<Item = f64>) {
-        self.words(v.into_iter().map(f64::to_bits));
-    }
-    fn vectors(&mut self, v: &[Vector]) {
-        self.f64s(v.iter().flat_map(|p| [p.x, p.y]));
     }
 }

@@ -28,6 +28,7 @@
 //! usually fine).
 
 use crate::boundary::{Slip, Wall};
+use crate::checkpoint::{CheckpointError, Decoder, Encoder, Persist};
 use crate::effects::{ArtificialViscosity, CrackContact, Effect, Gravity};
 use crate::eos::{EquationOfState, MieGruneisen};
 use crate::error::Result;
@@ -439,13 +440,57 @@ where
     X: Effect,
 {
     let clock = std::time::Instant::now();
-    let mut rec = Record {
-        particles: sim.len(),
-        ..Record::default()
-    };
-    let mut peak_snap: Option<Snapshot> = None;
-    let mut post_taken = false;
+    let mut run = Loading::new(sim.len());
     loop {
+        let (s, stop) = run.sample(sim, opts, &measure)?;
+        if !observe(&s, sim) || stop {
+            break;
+        }
+    }
+    Ok(run.finish(sim, opts, clock.elapsed().as_secs_f64()))
+}
+
+/// The state of a loading run between two samples: what [`run_loading_with`] keeps from one
+/// sample to the next, and what a checkpoint saves of the run (with the simulation itself).
+#[derive(Clone, Debug, Default)]
+pub struct Loading {
+    /// What has been recorded so far (snapshots of the peak and the end come with
+    /// [`Loading::finish`]).
+    pub record: Record,
+    peak_snapshot: Option<Snapshot>,
+    post_taken: bool,
+}
+
+impl Loading {
+    /// A run that has recorded nothing yet, of a simulation of `particles` particles.
+    pub fn new(particles: usize) -> Self {
+        Self {
+            record: Record {
+                particles,
+                ..Record::default()
+            },
+            ..Self::default()
+        }
+    }
+
+    /// Step to the next sample (`opts.sample_every` steps, fewer at the step limit), record
+    /// it with `measure(sim) -> (strain, stress)`, track the first failure and the peak, take
+    /// the snapshots `opts` asks for, and say whether a stop condition of `opts` now holds.
+    pub fn sample<K, E, F, N, M, X>(
+        &mut self,
+        sim: &mut Simulation<K, E, F, N, M, X>,
+        opts: &RunOptions,
+        measure: impl Fn(&Simulation<K, E, F, N, M, X>) -> (f64, f64),
+    ) -> Result<(Sample, bool)>
+    where
+        K: Kernel,
+        E: EquationOfState,
+        F: FailureCriterion,
+        N: NeighbourSearch,
+        M: KernelMask,
+        X: Effect,
+    {
+        let rec = &mut self.record;
         let left = opts.max_steps.saturating_sub(sim.steps());
         sim.run_steps(opts.sample_every.min(left))?;
         let (strain, stress) = measure(sim);
@@ -462,7 +507,6 @@ where
             strain_energy: sim.strain_energy(),
         };
         rec.samples.push(s);
-        let go_on = observe(&s, sim);
         if rec.first_failure.is_none() && tensile + shear > 0 {
             let (modes, times) = (
                 sim.failure_modes().unwrap_or(&[]),
@@ -488,38 +532,161 @@ where
         if stress > rec.samples[rec.peak].stress {
             rec.peak = n;
             if opts.snapshots {
-                peak_snap = Some(snapshot(sim, "peak", s));
+                self.peak_snapshot = Some(snapshot(sim, "peak", s));
             }
         }
         let peak = rec.samples[rec.peak].stress;
         let past_peak = n > rec.peak && peak > 0.0;
-        if opts.snapshots && past_peak && !post_taken && stress < 0.85 * peak {
+        if opts.snapshots && past_peak && !self.post_taken && stress < 0.85 * peak {
             rec.snapshots.push(snapshot(sim, "post-peak 85 %", s));
-            post_taken = true;
+            self.post_taken = true;
         }
-        if !go_on
-            || (past_peak && stress < opts.stop_below * peak)
+        let stop = (past_peak && stress < opts.stop_below * peak)
             || strain >= opts.max_strain
             || stress >= opts.max_stress
             || sim.steps() >= opts.max_steps
-            || sim.time() >= opts.max_time
-        {
-            break;
+            || sim.time() >= opts.max_time;
+        Ok((s, stop))
+    }
+
+    /// The finished record: the peak snapshot (the state at the highest stress of the whole
+    /// run) and the end snapshot added, snapshots in time order, `wall_seconds` and the step
+    /// count set.
+    pub fn finish<K, E, F, N, M, X>(
+        self,
+        sim: &Simulation<K, E, F, N, M, X>,
+        opts: &RunOptions,
+        wall_seconds: f64,
+    ) -> Record
+    where
+        K: Kernel,
+        E: EquationOfState,
+        F: FailureCriterion,
+        N: NeighbourSearch,
+        M: KernelMask,
+        X: Effect,
+    {
+        let mut rec = self.record;
+        if let Some(p) = self.peak_snapshot {
+            rec.snapshots.push(p);
         }
+        if opts.snapshots {
+            if let Some(&last) = rec.samples.last() {
+                rec.snapshots.push(snapshot(sim, "end", last));
+            }
+        }
+        rec.snapshots
+            .sort_by(|a, b| a.sample.time.total_cmp(&b.sample.time));
+        rec.wall_seconds = wall_seconds;
+        rec.steps = sim.steps();
+        rec
     }
-    // The peak snapshot is the state at the highest stress of the whole run.
-    if let Some(p) = peak_snap.take() {
-        rec.snapshots.push(p);
+}
+
+impl Persist for Sample {
+    const MIN_SIZE: usize = 72;
+    fn put(&self, e: &mut Encoder) {
+        e.put(&self.step)
+            .put(&self.time)
+            .put(&self.dt)
+            .put(&self.strain)
+            .put(&self.stress)
+            .put(&self.tensile)
+            .put(&self.shear)
+            .put(&self.kinetic_energy)
+            .put(&self.strain_energy);
     }
-    if opts.snapshots {
-        let last = *rec.samples.last().expect("at least one sample");
-        rec.snapshots.push(snapshot(sim, "end", last));
+    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
+        Ok(Sample {
+            step: d.get()?,
+            time: d.get()?,
+            dt: d.get()?,
+            strain: d.get()?,
+            stress: d.get()?,
+            tensile: d.get()?,
+            shear: d.get()?,
+            kinetic_energy: d.get()?,
+            strain_energy: d.get()?,
+        })
     }
-    rec.snapshots
-        .sort_by(|a, b| a.sample.time.total_cmp(&b.sample.time));
-    rec.wall_seconds = clock.elapsed().as_secs_f64();
-    rec.steps = sim.steps();
-    Ok(rec)
+}
+
+impl Persist for FirstFailure {
+    const MIN_SIZE: usize = Sample::MIN_SIZE + 25;
+    fn put(&self, e: &mut Encoder) {
+        e.put(&self.sample)
+            .put(&self.particle)
+            .put(&self.position[0])
+            .put(&self.position[1])
+            .put(&self.mode);
+    }
+    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
+        Ok(FirstFailure {
+            sample: d.get()?,
+            particle: d.get()?,
+            position: [d.get()?, d.get()?],
+            mode: d.get()?,
+        })
+    }
+}
+
+impl Persist for Snapshot {
+    const MIN_SIZE: usize = 8 + Sample::MIN_SIZE + 24;
+    fn put(&self, e: &mut Encoder) {
+        e.put(&self.label)
+            .put(&self.sample)
+            .put(&self.positions)
+            .put(&self.modes)
+            .put(&self.sigma_max);
+    }
+    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
+        Ok(Snapshot {
+            label: d.get()?,
+            sample: d.get()?,
+            positions: d.get()?,
+            modes: d.get()?,
+            sigma_max: d.get()?,
+        })
+    }
+}
+
+impl Persist for Loading {
+    const MIN_SIZE: usize = 8 * 6 + 1 + 1 + 1;
+    fn put(&self, e: &mut Encoder) {
+        let r = &self.record;
+        e.put(&r.samples)
+            .put(&r.peak)
+            .put(&r.first_failure)
+            .put(&r.snapshots)
+            .put(&r.wall_seconds)
+            .put(&r.steps)
+            .put(&r.particles)
+            .put(&self.peak_snapshot)
+            .put(&self.post_taken);
+    }
+    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
+        let record = Record {
+            samples: d.get()?,
+            peak: d.get()?,
+            first_failure: d.get()?,
+            snapshots: d.get()?,
+            wall_seconds: d.get()?,
+            steps: d.get()?,
+            particles: d.get()?,
+        };
+        if record.peak >= record.samples.len().max(1) {
+            return Err(d.malformed(format!(
+                "peak sample {} of {} samples",
+                record.peak,
+                record.samples.len()
+            )));
+        }
+        Ok(Loading {
+            record,
+            peak_snapshot: d.get()?,
+            post_taken: d.get()?,
+        })
+    }
 }
 
 impl Compression {

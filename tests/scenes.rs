@@ -20,9 +20,7 @@ fn run_scene(s: &Scene, text: &str, out: &Path) -> iksph::scene::RunOutcome {
         s,
         text,
         "test.toml",
-        &SceneRunOptions {
-            out: out.to_path_buf(),
-        },
+        &SceneRunOptions::new(out),
         &mut |_| {},
     )
     .unwrap_or_else(|e| panic!("{e}"))

@@ -582,6 +582,10 @@ pub(super) fn build(scene: &Scene) -> Check<Built> {
             ),
         );
     }
+    non_negative(
+        "output.checkpoint_every_minutes",
+        out.checkpoint_every_minutes,
+    )?;
     let options = crate::specimens::RunOptions {
         sample_every: out.sample_every_steps,
         max_strain: match st.max_strain {

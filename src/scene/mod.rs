@@ -44,8 +44,8 @@ mod run;
 
 pub use build::{Built, Curve, SceneEos};
 pub use run::{
-    Progress, RunError, RunOptions as SceneRunOptions, RunOutcome, SceneSim, SceneStepper, run,
-    with_simulation,
+    CHECKPOINT_FILE, Pause, Progress, RunError, RunOptions as SceneRunOptions, RunOutcome,
+    SceneSim, SceneStepper, run, with_simulation,
 };
 
 use serde::{Deserialize, Serialize};
@@ -522,6 +522,14 @@ pub struct OutputSpec {
     /// What the curve measures (default: chosen from the loading).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curve: Option<Curve>,
+    /// Write `checkpoint.bin` at the first sample after this many steps since the last one
+    /// (default 0: by wall time only). `iksph run --resume DIR` continues from it.
+    #[serde(default)]
+    pub checkpoint_every_steps: u64,
+    /// Write `checkpoint.bin` at the first sample after this many minutes of wall time since
+    /// the last one (default 10; 0: by steps only). Checkpoints never change the results.
+    #[serde(default = "default_checkpoint_minutes")]
+    pub checkpoint_every_minutes: f64,
 }
 
 impl Default for OutputSpec {
@@ -532,10 +540,15 @@ impl Default for OutputSpec {
             vtk: true,
             png: true,
             curve: None,
+            checkpoint_every_steps: 0,
+            checkpoint_every_minutes: default_checkpoint_minutes(),
         }
     }
 }
 
+fn default_checkpoint_minutes() -> f64 {
+    10.0
+}
 fn default_sample() -> u64 {
     50
 }
