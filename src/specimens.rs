@@ -681,11 +681,25 @@ impl Persist for Loading {
                 record.samples.len()
             )));
         }
-        Ok(Loading {
+        let loading = Loading {
             record,
             peak_snapshot: d.get()?,
             post_taken: d.get()?,
-        })
+        };
+        let n = loading.record.particles;
+        let short = loading
+            .record
+            .snapshots
+            .iter()
+            .chain(&loading.peak_snapshot)
+            .find(|s| s.positions.len() != n || s.modes.len() != n || s.sigma_max.len() != n);
+        if let Some(s) = short {
+            return Err(d.malformed(format!(
+                "snapshot {:?} does not hold {n} particles",
+                s.label
+            )));
+        }
+        Ok(loading)
     }
 }
 

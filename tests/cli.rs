@@ -380,6 +380,17 @@ fn scene_needing_more_memory_than_the_machine_has_is_refused_up_front() {
 }
 
 #[test]
+fn negative_checkpoint_interval_is_refused() {
+    refused(
+        "frame_every_steps = 100",
+        "frame_every_steps = 100\ncheckpoint_every_minutes = -1.0",
+        38,
+        "output.checkpoint_every_minutes",
+        "zero or positive",
+    );
+}
+
+#[test]
 fn scene_needing_more_steps_than_the_limit_is_refused_up_front() {
     let case = Case::new(GOOD);
     let out = iksph(&[

@@ -105,3 +105,86 @@ fn morton_order_changes_results_only_by_round_off() {
     assert!(bad.permute(&[0, 1]).is_err());
     assert!(bad.permute(&[3, 2, 1, 0]).is_ok());
 }
+
+/// A fracturing, energy-conserving simulation with a moving platen (every kind of state a
+/// checkpoint must carry: failure modes and times, specific energy, wall displacement).
+fn fracturing() -> Simulation<
+    CubicSpline,
+    MieGruneisen,
+    MohrCoulomb,
+    CellList,
+    PairMask,
+    (ArtificialViscosity, EnergyEquation, CrackContact),
+> {
+    let s = Specimen::rectangle(Vector::ZERO, Vector::new(0.04, 0.04), 1e-3)
+        .unwrap()
+        .with_velocity(|x| Vector::new(2.0 * (x.x - 0.02), -3.0 * (x.y - 0.02)));
+    let [b, t] = compression_platens(&s, 2.0, 1e-5).unwrap();
+    let strength = MohrCoulomb::new(1e5, 30f64.to_radians(), 2e4).unwrap();
+    Simulation::builder(s)
+        .material(Material::elastic(common::rock()).with_failure(strength))
+        .mask(PairMask)
+        .wall(b)
+        .wall(t)
+        .effects((
+            ArtificialViscosity::new(1.0, 1.0).unwrap(),
+            EnergyEquation,
+            CrackContact::default(),
+        ))
+        .build()
+        .unwrap()
+}
+
+/// Save at step 150 of 300, restore into a freshly built simulation, step on: bitwise the same
+/// state as the uninterrupted run (and the Verlet list is rebuilt with the same pair order).
+#[test]
+fn a_restored_simulation_steps_to_the_same_bits() {
+    let mut a = fracturing();
+    a.run_steps(150).unwrap();
+    let mut e = iksph::checkpoint::Encoder::default();
+    a.save_state(&mut e);
+    a.run_steps(150).unwrap();
+    assert!(
+        a.failure_modes().unwrap().iter().any(|m| m.is_failed()),
+        "the test must cover failure"
+    );
+    let mut b = fracturing();
+    let mut d = iksph::checkpoint::Decoder::new(e.as_bytes());
+    b.restore_state(&mut d).unwrap();
+    d.finish().unwrap();
+    assert_eq!(b.steps(), 150);
+    b.run_steps(150).unwrap();
+    assert_eq!(a.state_digest(), b.state_digest());
+    assert_eq!(a.neighbour_rebuilds(), b.neighbour_rebuilds());
+}
+
+/// A state saved from another set-up (other particle count, no platens) is refused and leaves
+/// the simulation as it was.
+#[test]
+fn a_mismatched_state_is_refused_and_changes_nothing() {
+    let other = Simulation::builder(
+        Specimen::rectangle(Vector::ZERO, Vector::new(0.03, 0.04), 1e-3).unwrap(),
+    )
+    .material(Material::elastic(common::rock()))
+    .build()
+    .unwrap();
+    let mut e = iksph::checkpoint::Encoder::default();
+    other.save_state(&mut e);
+    let mut b = fracturing();
+    b.run_steps(5).unwrap();
+    let before = b.state_digest();
+    let err = b
+        .restore_state(&mut iksph::checkpoint::Decoder::new(e.as_bytes()))
+        .unwrap_err();
+    assert!(err.to_string().contains("particle count"), "{err}");
+    assert_eq!(b.state_digest(), before);
+    // Cut short: refused too.
+    let mut e = iksph::checkpoint::Encoder::default();
+    b.save_state(&mut e);
+    let half = &e.as_bytes()[..e.as_bytes().len() / 2];
+    assert!(
+        b.restore_state(&mut iksph::checkpoint::Decoder::new(half))
+            .is_err()
+    );
+    assert_eq!(b.state_digest(), before);
+}

@@ -1,6 +1,7 @@
 //! The scene parser never panics: arbitrary bytes, and a valid scene with random values put in
 //! random fields or random lines removed, give a scene or a typed, located error (proptest).
 
+mod common;
 use iksph::scene::Scene;
 use proptest::prelude::*;
 
@@ -39,7 +40,7 @@ fn check(text: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: common::fuzz_cases(256), ..ProptestConfig::default() })]
 
     #[test]
     fn arbitrary_text_never_panics(text in "\\PC{0,400}") {
