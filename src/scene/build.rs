@@ -242,7 +242,32 @@ impl Built {
             threads,
             curve: self.curve,
             effects,
+            checkpoints: checkpoint_schedule(&scene.output, n),
         }
+    }
+}
+
+/// Checkpoint bytes per particle: 105 for the state (measured, benches/checkpoint.rs) and up
+/// to four snapshots of 25.
+const CHECKPOINT_BYTES_PER_PARTICLE: f64 = 205.0;
+
+/// What `iksph check` says of the checkpoints.
+fn checkpoint_schedule(out: &super::OutputSpec, particles: usize) -> String {
+    let by_steps = (out.checkpoint_every_steps > 0)
+        .then(|| format!("every {} steps", out.checkpoint_every_steps));
+    let by_time = (out.checkpoint_every_minutes > 0.0)
+        .then(|| format!("every {} min of wall time", out.checkpoint_every_minutes));
+    match (by_steps, by_time) {
+        (None, None) => "none".into(),
+        (a, b) => format!(
+            "{} (≤ {:.1} MB each; resume with iksph run --resume DIR)",
+            [a, b]
+                .into_iter()
+                .flatten()
+                .collect::<Vec<_>>()
+                .join(" or "),
+            particles as f64 * CHECKPOINT_BYTES_PER_PARTICLE / 1e6
+        ),
     }
 }
 

@@ -591,6 +591,8 @@ pub struct Plan {
     pub curve: Curve,
     /// Effects in the simulation type.
     pub effects: Vec<&'static str>,
+    /// The checkpoint schedule and size.
+    pub checkpoints: String,
 }
 
 impl std::fmt::Display for Plan {
@@ -624,6 +626,7 @@ impl std::fmt::Display for Plan {
             self.threads
         )?;
         writeln!(f, "curve            {}", self.curve.describe())?;
+        writeln!(f, "checkpoints      {}", self.checkpoints)?;
         write!(
             f,
             "effects          {}",
