@@ -382,21 +382,6 @@ impl Persist for Vector {
     }
 }
 
-impl Persist for Stress {
-    const MIN_SIZE: usize = 32;
-    fn put(&self, e: &mut Encoder) {
-        e.put(&self.xx).put(&self.yy).put(&self.xy).put(&self.zz);
-    }
-    fn get(d: &mut Decoder) -> Result<Self, CheckpointError> {
-        Ok(Stress {
-            xx: d.get()?,
-            yy: d.get()?,
-            xy: d.get()?,
-            zz: d.get()?,
-        })
-    }
-}
-
 impl Persist for FailureMode {
     const MIN_SIZE: usize = 1;
     fn put(&self, e: &mut Encoder) {
@@ -470,6 +455,47 @@ impl<A: Persist, B: Persist> Persist for (A, B) {
         Ok((A::get(d)?, B::get(d)?))
     }
 }
+
+impl<T: Persist + Copy + Default, const N: usize> Persist for [T; N] {
+    const MIN_SIZE: usize = N * T::MIN_SIZE;
+    fn put(&self, e: &mut Encoder) {
+        self.iter().for_each(|v| v.put(e));
+    }
+    fn get(d: &mut Decoder) -> Result<Self, CheckpointError> {
+        let mut a = [T::default(); N];
+        for v in &mut a {
+            *v = T::get(d)?;
+        }
+        Ok(a)
+    }
+}
+
+/// `impl Persist` for a struct from one list of its fields: `put` writes them in that order,
+/// `get` reads them back in the same order (struct-expression fields are evaluated in the order
+/// written), so the two can never disagree. `MIN_SIZE` is the sum over the fields' types.
+macro_rules! persist_struct {
+    ($t:ty { $($field:ident: $ft:ty),* $(,)? }) => {
+        impl $crate::checkpoint::Persist for $t {
+            const MIN_SIZE: usize = 0 $(+ <$ft as $crate::checkpoint::Persist>::MIN_SIZE)*;
+            fn put(&self, e: &mut $crate::checkpoint::Encoder) {
+                $( e.put::<$ft>(&self.$field); )*
+            }
+            fn get(
+                d: &mut $crate::checkpoint::Decoder,
+            ) -> Result<Self, $crate::checkpoint::CheckpointError> {
+                Ok(Self { $( $field: d.get::<$ft>()? ),* })
+            }
+        }
+    };
+}
+pub(crate) use persist_struct;
+
+persist_struct!(Stress {
+    xx: f64,
+    yy: f64,
+    xy: f64,
+    zz: f64
+});
 
 /// The whole file for `payload`: header, payload, checksum.
 pub fn encode_file(payload: &[u8]) -> Vec<u8> {

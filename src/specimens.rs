@@ -583,72 +583,32 @@ impl Loading {
     }
 }
 
-impl Persist for Sample {
-    const MIN_SIZE: usize = 72;
-    fn put(&self, e: &mut Encoder) {
-        e.put(&self.step)
-            .put(&self.time)
-            .put(&self.dt)
-            .put(&self.strain)
-            .put(&self.stress)
-            .put(&self.tensile)
-            .put(&self.shear)
-            .put(&self.kinetic_energy)
-            .put(&self.strain_energy);
-    }
-    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
-        Ok(Sample {
-            step: d.get()?,
-            time: d.get()?,
-            dt: d.get()?,
-            strain: d.get()?,
-            stress: d.get()?,
-            tensile: d.get()?,
-            shear: d.get()?,
-            kinetic_energy: d.get()?,
-            strain_energy: d.get()?,
-        })
-    }
-}
+crate::checkpoint::persist_struct!(Sample {
+    step: u64,
+    time: f64,
+    dt: f64,
+    strain: f64,
+    stress: f64,
+    tensile: usize,
+    shear: usize,
+    kinetic_energy: f64,
+    strain_energy: f64,
+});
 
-impl Persist for FirstFailure {
-    const MIN_SIZE: usize = Sample::MIN_SIZE + 25;
-    fn put(&self, e: &mut Encoder) {
-        e.put(&self.sample)
-            .put(&self.particle)
-            .put(&self.position[0])
-            .put(&self.position[1])
-            .put(&self.mode);
-    }
-    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
-        Ok(FirstFailure {
-            sample: d.get()?,
-            particle: d.get()?,
-            position: [d.get()?, d.get()?],
-            mode: d.get()?,
-        })
-    }
-}
+crate::checkpoint::persist_struct!(FirstFailure {
+    sample: Sample,
+    particle: usize,
+    position: [f64; 2],
+    mode: FailureMode,
+});
 
-impl Persist for Snapshot {
-    const MIN_SIZE: usize = 8 + Sample::MIN_SIZE + 24;
-    fn put(&self, e: &mut Encoder) {
-        e.put(&self.label)
-            .put(&self.sample)
-            .put(&self.positions)
-            .put(&self.modes)
-            .put(&self.sigma_max);
-    }
-    fn get(d: &mut Decoder) -> std::result::Result<Self, CheckpointError> {
-        Ok(Snapshot {
-            label: d.get()?,
-            sample: d.get()?,
-            positions: d.get()?,
-            modes: d.get()?,
-            sigma_max: d.get()?,
-        })
-    }
-}
+crate::checkpoint::persist_struct!(Snapshot {
+    label: String,
+    sample: Sample,
+    positions: Vec<Vector>,
+    modes: Vec<FailureMode>,
+    sigma_max: Vec<f64>,
+});
 
 impl Persist for Loading {
     const MIN_SIZE: usize = 8 * 6 + 1 + 1 + 1;
