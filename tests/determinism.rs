@@ -118,7 +118,12 @@ fn fracturing() -> Simulation<
 > {
     let s = Specimen::rectangle(Vector::ZERO, Vector::new(0.04, 0.04), 1e-3)
         .unwrap()
-        .with_velocity(|x| Vector::new(2.0 * (x.x - 0.02), -3.0 * (x.y - 0.02)));
+        // A spin of 1500 rad/s on top of a straining field: the Verlet list is rebuilt several
+        // times, so the restored build positions and rebuild schedule are exercised.
+        .with_velocity(|x| {
+            let r = x - Vector::splat(0.02);
+            Vector::new(2.0 * r.x - 1500.0 * r.y, -3.0 * r.y + 1500.0 * r.x)
+        });
     let [b, t] = compression_platens(&s, 2.0, 1e-5).unwrap();
     let strength = MohrCoulomb::new(1e5, 30f64.to_radians(), 2e4).unwrap();
     Simulation::builder(s)
@@ -156,6 +161,10 @@ fn a_restored_simulation_steps_to_the_same_bits() {
     b.run_steps(150).unwrap();
     assert_eq!(a.state_digest(), b.state_digest());
     assert_eq!(a.neighbour_rebuilds(), b.neighbour_rebuilds());
+    assert!(
+        a.neighbour_rebuilds() > 3,
+        "the list must be rebuilt during the run"
+    );
 }
 
 /// A state saved from another set-up (other particle count, no platens) is refused and leaves
