@@ -584,12 +584,9 @@ pub fn decode_file(bytes: &[u8]) -> Result<&[u8], CheckpointError> {
 
 /// Read and check a checkpoint file; returns its payload.
 pub fn read(path: &Path) -> Result<Vec<u8>, CheckpointError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        CheckpointError::Io {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        }
-        .at(path)
+    let bytes = std::fs::read(path).map_err(|e| CheckpointError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
     })?;
     decode_file(&bytes)
         .map(<[u8]>::to_vec)

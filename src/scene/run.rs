@@ -175,25 +175,12 @@ pub fn run(
         .map_err(|(field, message)| RunError::Scene(super::located(text, file, &field, message)))?;
     let out = &opts.out;
     let ck = out.join(CHECKPOINT_FILE);
-    let resume = if opts.resume {
-        match std::fs::read(&ck) {
-            Ok(bytes) => {
-                let payload = crate::checkpoint::decode_file(&bytes).map_err(|e| e.at(&ck))?;
-                Some(payload.to_vec())
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                if out.join("summary.json").exists() {
-                    return Err(RunError::Finished { out: out.clone() });
-                }
-                None
-            }
-            Err(e) => {
-                return Err(RunError::Checkpoint(CheckpointError::Io {
-                    path: ck,
-                    message: e.to_string(),
-                }));
-            }
-        }
+    let resume = if !opts.resume {
+        None
+    } else if ck.exists() {
+        Some(crate::checkpoint::read(&ck)?)
+    } else if out.join("summary.json").exists() {
+        return Err(RunError::Finished { out: out.clone() });
     } else {
         None
     };
@@ -438,8 +425,8 @@ struct SceneJob<'a> {
 /// What a run carries besides the simulation, and a checkpoint saves with it.
 struct Carry {
     loading: Loading,
-    /// ParaView frames written so far (time, file).
-    frames: Vec<(f64, String)>,
+    /// ParaView frames written so far.
+    frames: Collection,
     /// Wall-clock seconds of the earlier processes of this run.
     earlier_seconds: f64,
     /// Steps at which the run was resumed.
@@ -461,7 +448,7 @@ impl Frames<'_> {
         &self,
         sim: &SceneSim<F, M, X>,
         sample: &Sample,
-        collection: &mut Vec<(f64, String)>,
+        collection: &mut Collection,
     ) -> Result<(), RunError> {
         let step = sim.steps();
         let frames_dir = self.out.join("frames");
@@ -471,13 +458,13 @@ impl Frames<'_> {
             Frame::of(sim)
                 .write(&path)
                 .map_err(|e| RunError::output(&path, e))?;
-            collection.push((sim.time(), format!("frames/{name}")));
+            collection
+                .frames
+                .push((sim.time(), format!("frames/{name}")));
             let pvd = self.out.join("series.pvd");
-            Collection {
-                frames: collection.clone(),
-            }
-            .write(&pvd)
-            .map_err(|e| RunError::output(&pvd, e))?;
+            collection
+                .write(&pvd)
+                .map_err(|e| RunError::output(&pvd, e))?;
         }
         if self.scene.output.png {
             use crate::failure::FailureMode;
@@ -522,7 +509,9 @@ impl SceneJob<'_> {
                 let mut d = Decoder::new(&payload);
                 check_identity(&mut d, self.text, sim.len()).map_err(at)?;
                 let loading: Loading = d.get().map_err(at)?;
-                let frames = d.get().map_err(at)?;
+                let frames = Collection {
+                    frames: d.get().map_err(at)?,
+                };
                 let earlier_seconds = d.get().map_err(at)?;
                 let mut resumes: Vec<u64> = d.get().map_err(at)?;
                 let scene_file = d.get().map_err(at)?;
@@ -563,7 +552,7 @@ impl SceneJob<'_> {
                     .map_err(|e| RunError::output(&copy, e))?;
                 Carry {
                     loading: Loading::new(sim.len()),
-                    frames: Vec::new(),
+                    frames: Collection::default(),
                     earlier_seconds: 0.0,
                     resumes: Vec::new(),
                     scene_file: self.file.to_string(),
@@ -588,7 +577,7 @@ impl SceneJob<'_> {
         let mut e = Encoder::default();
         put_identity(&mut e, self.text, sim.len());
         e.put(&carry.loading)
-            .put(&carry.frames)
+            .put(&carry.frames.frames)
             .put(&seconds)
             .put(&carry.resumes)
             .put(&carry.scene_file);
