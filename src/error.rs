@@ -128,6 +128,27 @@ pub enum Error {
         /// Step number (0-based).
         step: u64,
     },
+    /// A lattice fill would visit more lattice points than a simulation can index (the
+    /// neighbour list stores `u32` indices): the extent is too large for the spacing.
+    #[error(
+        "`{name}`: a lattice of {points:.3e} points at this spacing exceeds the limit of {limit:.3e}; use a larger spacing or a smaller extent"
+    )]
+    LatticeTooLarge {
+        /// The extent being filled (`rectangle`, `ring`, `polygon`).
+        name: &'static str,
+        /// Lattice points the fill would visit.
+        points: f64,
+        /// The most a fill may visit.
+        limit: f64,
+    },
+    /// The allocator refused memory for set-up data (rather than aborting the process).
+    #[error("out of memory: {what} needs {bytes:.3e} B")]
+    OutOfMemory {
+        /// What was being allocated.
+        what: &'static str,
+        /// Bytes requested.
+        bytes: f64,
+    },
 }
 
 /// `Result` with the crate's [`Error`].

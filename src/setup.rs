@@ -9,6 +9,39 @@ use crate::failure::FailureMode;
 use crate::fissure::Fissure;
 use crate::math::{Stress, Vector};
 
+/// The most lattice points a fill may visit: a simulation indexes its particles with `u32`.
+pub const MAX_LATTICE_POINTS: f64 = u32::MAX as f64;
+
+/// Columns and rows `(max(1, round(cx)), max(1, round(cy)))` of a lattice fill spanning `cx` × `cy`
+/// spacings, refused ([`Error::LatticeTooLarge`]) before anything is allocated or visited when
+/// their product exceeds [`MAX_LATTICE_POINTS`] (the counts are formed in `f64`, so a huge
+/// extent cannot overflow).
+fn lattice(name: &'static str, cx: f64, cy: f64) -> Result<(usize, usize)> {
+    let nx = cx.round().max(1.0);
+    let ny = cy.round().max(1.0);
+    let points = nx * ny;
+    if points.is_nan() || points > MAX_LATTICE_POINTS {
+        return Err(Error::LatticeTooLarge {
+            name,
+            points,
+            limit: MAX_LATTICE_POINTS,
+        });
+    }
+    Ok((nx as usize, ny as usize))
+}
+
+/// An empty position vector with room for `n` points, or [`Error::OutOfMemory`] where the
+/// allocator refuses (a strict-overcommit machine refuses large requests instead of killing
+/// the process later).
+fn positions_with_capacity(n: usize) -> Result<Vec<Vector>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| Error::OutOfMemory {
+        what: "lattice positions",
+        bytes: n as f64 * std::mem::size_of::<Vector>() as f64,
+    })?;
+    Ok(v)
+}
+
 /// A set of particles before the simulation is built: positions on a lattice of spacing `dx`,
 /// their material ids, initial velocities and initial total stresses (tension-positive).
 ///
@@ -57,9 +90,8 @@ impl Specimen {
         positive("dx", dx)?;
         positive("width", size.x)?;
         positive("height", size.y)?;
-        let nx = (size.x / dx).round().max(1.0) as usize;
-        let ny = (size.y / dx).round().max(1.0) as usize;
-        let mut pos = Vec::with_capacity(nx * ny);
+        let (nx, ny) = lattice("rectangle", size.x / dx, size.y / dx)?;
+        let mut pos = positions_with_capacity(nx * ny)?;
         for j in 0..ny {
             for i in 0..nx {
                 pos.push(min + Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx));
@@ -85,7 +117,10 @@ impl Specimen {
             outer,
             "must be in [0, outer_radius]",
         )?;
-        let k = (outer / dx).ceil() as i64 + 1;
+        // (2k + 1)² lattice points with k = ⌈outer/dx⌉ + 1 are visited.
+        let side = 2.0 * ((outer / dx).ceil() + 1.0) + 1.0;
+        let (n, _) = lattice("ring", side, side)?;
+        let k = (n as i64 - 1) / 2;
         let mut pos = Vec::new();
         for j in -k..=k {
             for i in -k..=k {
@@ -131,8 +166,7 @@ impl Specimen {
             ),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
         );
-        let nx = ((hi.x - lo.x) / dx).round().max(1.0) as usize;
-        let ny = ((hi.y - lo.y) / dx).round().max(1.0) as usize;
+        let (nx, ny) = lattice("polygon", (hi.x - lo.x) / dx, (hi.y - lo.y) / dx)?;
         let mut pos = Vec::new();
         for j in 0..ny {
             for i in 0..nx {

@@ -297,3 +297,37 @@ fn runaway_particle_is_reported() {
         other => panic!("expected an escape, got {other:?}"),
     }
 }
+
+#[test]
+fn huge_lattice_fills_are_refused_before_allocating() {
+    // One direction huge, the other tiny: the product of the rounded counts, not of the raw
+    // extents, decides (found by fuzzing the scene parser: 1e300 × 1e-300 used to overflow
+    // `nx * ny` and abort in the allocator).
+    let too_large = |e: Error| match e {
+        Error::LatticeTooLarge {
+            name,
+            points,
+            limit,
+        } => {
+            assert!(points > limit, "{points} ≤ {limit}");
+            name
+        }
+        other => panic!("expected LatticeTooLarge, got {other:?}"),
+    };
+    let wide = Specimen::rectangle(Vector::ZERO, Vector::new(1e300, 1e-300), 5e-3);
+    assert_eq!(too_large(wide.unwrap_err()), "rectangle");
+    let square = Specimen::rectangle(Vector::ZERO, Vector::new(1e3, 1e3), 1e-3);
+    assert_eq!(too_large(square.unwrap_err()), "rectangle");
+    assert_eq!(
+        too_large(Specimen::disc(Vector::ZERO, 1e6, 1e-3).unwrap_err()),
+        "ring"
+    );
+    let tri = [Vector::ZERO, Vector::new(1e200, 0.0), Vector::new(0.0, 1.0)];
+    assert_eq!(
+        too_large(Specimen::polygon(&tri, 1e-3).unwrap_err()),
+        "polygon"
+    );
+    // Just below the limit in count terms is not refused for being large (a thin strip).
+    let strip = Specimen::rectangle(Vector::ZERO, Vector::new(1.0, 1e-9), 1e-3).unwrap();
+    assert_eq!(strip.len(), 1000);
+}

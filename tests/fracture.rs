@@ -53,6 +53,7 @@ fn mohr_coulomb_reference_numbers() {
 }
 
 proptest! {
+    #![proptest_config(common::fuzz_config(256))]
     #[test]
     fn criterion_is_invariant_under_in_plane_rotation(
         xx in -60e6f64..3e6, yy in -60e6f64..3e6, xy in -20e6f64..20e6, angle in 0.0f64..6.3

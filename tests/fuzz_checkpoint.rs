@@ -82,7 +82,7 @@ fn the_untouched_checkpoint_resumes() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: common::fuzz_cases(256), ..ProptestConfig::default() })]
+    #![proptest_config(common::fuzz_config(256))]
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..2048)) {
@@ -151,7 +151,7 @@ fn apply(p: &[u8], d: &Damage) -> Vec<u8> {
 
 proptest! {
     // Each case that decodes runs the remaining 200 steps of a 170-particle scene.
-    #![proptest_config(ProptestConfig { cases: common::fuzz_cases(48), ..ProptestConfig::default() })]
+    #![proptest_config(common::fuzz_config(48))]
 
     #[test]
     fn damaged_real_checkpoints_never_panic(d in damage()) {

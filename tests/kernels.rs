@@ -1,6 +1,7 @@
 //! Kernel properties: lattice normalisation, bitwise antisymmetry of the gradient, compact support,
 //! derivative against finite differences.
 
+mod common;
 use iksph::Vector;
 use iksph::kernel::{CubicSpline, Kernel, WendlandC2};
 use proptest::prelude::*;
@@ -60,6 +61,7 @@ fn fd_check<K: Kernel>(k: K, q: f64, h: f64) {
 }
 
 proptest! {
+    #![proptest_config(common::fuzz_config(256))]
     #[test]
     fn gradient_is_bitwise_antisymmetric(xi in prop::array::uniform2(-1.0f64..1.0), xj in prop::array::uniform2(-1.0f64..1.0), h in 0.1f64..1.0) {
         let (xi, xj) = (Vector::from(xi), Vector::from(xj));

@@ -1,5 +1,6 @@
 //! Cell-list neighbour search equals the O(N²) reference as sets.
 
+mod common;
 use iksph::Vector;
 use iksph::neighbour::{BruteForce, CellList, NeighbourList, NeighbourSearch};
 use proptest::prelude::*;
@@ -74,7 +75,7 @@ fn rows_are_in_particle_order_and_full() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(common::fuzz_config(64))]
     #[test]
     fn cell_list_equals_brute_force(
         pts in prop::collection::vec(prop::array::uniform2(-1.0f64..1.0), 1..400),

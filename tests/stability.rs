@@ -433,7 +433,7 @@ fn thousand_to_one_stiffness_contrast_stays_finite() {
 // ---------------------------------------------------------------- random states at the CFL limit
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(common::fuzz_config(12))]
     #[test]
     fn random_jittered_states_stay_finite_at_the_cfl_limit(
         seed in any::<u64>(),

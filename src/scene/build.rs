@@ -276,8 +276,9 @@ pub(super) const BYTES_PER_PARTICLE: u64 = 1200;
 /// Throughput per thread for the estimate (3.0 × 10⁶ particle-steps/s on 2 threads measured).
 const PARTICLE_STEPS_PER_THREAD: f64 = 1.5e6;
 
-/// Check every field and build the specimen, walls and settings.
-pub(super) fn build(scene: &Scene) -> Check<Built> {
+/// Check every field and build the specimen, walls and settings, refusing a lattice whose run
+/// would need more than 80 % of `memory` bytes.
+pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     if scene.name.trim().is_empty()
         || scene
             .name
@@ -364,7 +365,7 @@ pub(super) fn build(scene: &Scene) -> Check<Built> {
         }
     };
     // Geometry.
-    let (mut specimen, size) = shape(scene, dx)?;
+    let (mut specimen, size) = shape(scene, dx, memory)?;
     // Fissures and PDSM.
     let mut fissures = Vec::new();
     for (k, fs) in scene.fissures.iter().enumerate() {
@@ -667,7 +668,7 @@ pub(super) fn build(scene: &Scene) -> Check<Built> {
 }
 
 /// The specimen of `[specimen]` and its nominal size (width, height) or (D, D).
-fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
+fn shape(scene: &Scene, dx: f64, memory: f64) -> Check<(Specimen, Vector)> {
     let sp = &scene.specimen;
     let lib = |field: &str, e: crate::Error| (field.to_string(), e.to_string());
     match sp.shape {
@@ -684,7 +685,7 @@ fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
             unused("specimen.diameter_m", &sp.diameter_m, why)?;
             unused("specimen.flat_angle_deg", &sp.flat_angle_deg, why)?;
             unused("specimen.vertices_m", &sp.vertices_m, why)?;
-            small_enough(w, h, dx)?;
+            small_enough(w, h, dx, memory)?;
             let s = Specimen::rectangle(Vector::ZERO, Vector::new(w, h), dx)
                 .map_err(|e| lib("specimen", e))?;
             Ok((s, Vector::new(w, h)))
@@ -698,7 +699,7 @@ fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
             unused("specimen.width_m", &sp.width_m, why)?;
             unused("specimen.height_m", &sp.height_m, why)?;
             unused("specimen.vertices_m", &sp.vertices_m, why)?;
-            small_enough(d, d, dx)?;
+            small_enough(d, d, dx, memory)?;
             let r = 0.5 * d;
             let mut s = Specimen::disc(Vector::ZERO, r, dx).map_err(|e| lib("specimen", e))?;
             if let Some(a) = sp.flat_angle_deg {
@@ -743,7 +744,7 @@ fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
                 ),
                 |(lo, hi), &p| (lo.min(p), hi.max(p)),
             );
-            small_enough(hi.x - lo.x, hi.y - lo.y, dx)?;
+            small_enough(hi.x - lo.x, hi.y - lo.y, dx, memory)?;
             let s = Specimen::polygon(&pts, dx).map_err(|e| lib("specimen.vertices_m", e))?;
             if s.is_empty() {
                 return bad(
@@ -756,13 +757,13 @@ fn shape(scene: &Scene, dx: f64) -> Check<(Specimen, Vector)> {
     }
 }
 
-/// Refuse, before allocating anything, a lattice whose run would need more memory than the
-/// machine has available (`MemAvailable` of /proc/meminfo; 16 GB where that cannot be read),
-/// with the estimate.
-fn small_enough(w: f64, h: f64, dx: f64) -> Check<()> {
-    let n = (w / dx) * (h / dx);
+/// Refuse, before allocating anything, a lattice whose run would need more than 80 % of
+/// `have` bytes, with the estimate. The count is that of the lattice fill (columns and rows
+/// each at least 1, formed in `f64`), so a huge extent in one direction and a tiny one in the
+/// other cannot slip through.
+fn small_enough(w: f64, h: f64, dx: f64, have: f64) -> Check<()> {
+    let n = (w / dx).round().max(1.0) * (h / dx).round().max(1.0);
     let need = n * BYTES_PER_PARTICLE as f64 + 20e6;
-    let have = available_memory();
     if need.is_nan() || need > 0.8 * have {
         return bad(
             "specimen.dx_m",
@@ -777,16 +778,45 @@ fn small_enough(w: f64, h: f64, dx: f64) -> Check<()> {
     Ok(())
 }
 
-/// Bytes of memory available to a new run.
-pub(super) fn available_memory() -> f64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|s| {
-            let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
-            let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-            Some(kib * 1024.0)
-        })
+/// Bytes of memory a new run can get: the least of
+/// - `MemAvailable` of /proc/meminfo;
+/// - `CommitLimit − Committed_AS` where the kernel refuses to overcommit
+///   (`/proc/sys/vm/overcommit_memory` = 2: a larger allocation fails outright);
+/// - the cgroup's limit less its usage (`memory.max − memory.current`, cgroup v2, or
+///   `memory.limit_in_bytes − memory.usage_in_bytes`, v1), where one is set;
+///
+/// 16 GB where none of these can be read (not Linux).
+pub fn available_memory() -> f64 {
+    let read = |path: &str| std::fs::read_to_string(path).ok();
+    let number = |path: &str| read(path).and_then(|s| s.trim().parse::<f64>().ok());
+    let meminfo = read("/proc/meminfo").unwrap_or_default();
+    let kib = |key: &str| {
+        let line = meminfo.lines().find(|l| l.starts_with(key))?;
+        let v: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(v * 1024.0)
+    };
+    let strict = read("/proc/sys/vm/overcommit_memory")
+        .as_deref()
+        .map(str::trim)
+        == Some("2");
+    let commit = kib("CommitLimit:")
+        .zip(kib("Committed_AS:"))
+        .filter(|_| strict)
+        .map(|(limit, used)| limit - used);
+    // `memory.max` reads "max" where no limit is set: no number, no bound.
+    let cgroup_v2 = number("/sys/fs/cgroup/memory.max")
+        .zip(number("/sys/fs/cgroup/memory.current"))
+        .map(|(limit, used)| limit - used);
+    let cgroup_v1 = number("/sys/fs/cgroup/memory/memory.limit_in_bytes")
+        .zip(number("/sys/fs/cgroup/memory/memory.usage_in_bytes"))
+        .map(|(limit, used)| limit - used);
+    [kib("MemAvailable:"), commit, cgroup_v2, cgroup_v1]
+        .into_iter()
+        .flatten()
+        .filter(|v| v.is_finite())
+        .reduce(f64::min)
         .unwrap_or(16e9)
+        .max(0.0)
 }
 
 fn fissure(field: &str, f: &FissureSpec) -> Check<Fissure> {

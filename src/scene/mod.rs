@@ -42,7 +42,7 @@
 mod build;
 mod run;
 
-pub use build::{Built, Curve, SceneEos};
+pub use build::{Built, Curve, SceneEos, available_memory};
 pub use run::{
     CHECKPOINT_FILE, Pause, Progress, RunError, RunOptions as SceneRunOptions, RunOutcome,
     SceneSim, SceneStepper, run, with_simulation,
@@ -660,10 +660,28 @@ impl Scene {
     /// or mistyped field, or any invalid value (zero, negative or NaN where a positive value is
     /// needed, ν ≥ 0.5, a fissure outside the specimen, a platen not touching the specimen, a
     /// time step above the stability limit, …).
+    ///
+    /// A specimen whose run would need more than 80 % of the memory this process can get
+    /// ([`available_memory`]) is refused (`specimen.dx_m`) before anything is allocated.
     pub fn parse(text: &str, file: &str) -> Result<Self, SceneError> {
+        Self::parse_within(text, file, available_memory())
+    }
+
+    /// [`parse`](Scene::parse) with a memory budget of `memory` bytes instead of what the
+    /// machine has: a service that accepts scenes from others, or a test, bounds what one scene
+    /// may build. A specimen whose run would need more than 80 % of the budget is refused
+    /// (`specimen.dx_m`), with the estimate, before its lattice is allocated.
+    ///
+    /// ```
+    /// use iksph::scene::Scene;
+    /// let text = Scene::example("single_flaw").unwrap().to_toml();
+    /// let e = Scene::parse_within(&text, "s.toml", 1e6).unwrap_err();
+    /// assert_eq!(e.field, "specimen.dx_m");
+    /// assert!(Scene::parse_within(&text, "s.toml", 1e9).is_ok());
+    /// ```
+    pub fn parse_within(text: &str, file: &str, memory: f64) -> Result<Self, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| toml_error(&e, text, file))?;
-        scene
-            .validate()
+        build::build(&scene, memory)
             .map_err(|(field, message)| located(text, file, &field, message))?;
         Ok(scene)
     }
@@ -686,15 +704,11 @@ impl Scene {
         toml::to_string(self).unwrap_or_default()
     }
 
-    /// Check every value and build the specimen once: `Err((field, message))`.
-    fn validate(&self) -> Result<(), (String, String)> {
-        build::build(self).map(|_| ())
-    }
-
     /// Check every value and build the parts of the simulation (specimen after PDSM, walls,
     /// material, effects settings, stop options) without running it.
     pub fn build(&self) -> Result<Built, SceneError> {
-        build::build(self).map_err(|(field, message)| SceneError::unlocated(field, message))
+        build::build(self, available_memory())
+            .map_err(|(field, message)| SceneError::unlocated(field, message))
     }
 
     /// What the run will be: particle count, h, wave speed, time step, steps, memory and time.

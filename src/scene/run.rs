@@ -171,7 +171,7 @@ pub fn run(
     opts: &RunOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<RunOutcome, RunError> {
-    let built = super::build::build(scene)
+    let built = super::build::build(scene, super::available_memory())
         .map_err(|(field, message)| RunError::Scene(super::located(text, file, &field, message)))?;
     let out = &opts.out;
     let ck = out.join(CHECKPOINT_FILE);
