@@ -166,6 +166,13 @@ impl Specimen {
         let r = positive("pdsm_radius", pdsm.radius)?;
         if let PdsmSearch::SearchPoints { spacing } = pdsm.search {
             positive("pdsm_spacing", spacing)?;
+            if spacing < 1e-6 * r {
+                return Err(Error::InvalidParameter {
+                    name: "pdsm_spacing",
+                    value: spacing,
+                    reason: "must be at least 1e-6 × pdsm_radius (finer search points only cost time: the search is then the exact distance)",
+                });
+            }
         }
         let n = self.len();
         if n == 0 {
@@ -212,8 +219,16 @@ impl Specimen {
             let near = |x: Vector| match pdsm.search {
                 PdsmSearch::Exact => f.distance(x) <= r,
                 PdsmSearch::SearchPoints { spacing } => {
-                    let m = (f.length() / spacing).ceil().max(1.0) as usize;
-                    (0..=m).any(|s| (x - f.a.lerp(f.b, s as f64 / m as f64)).length() <= r)
+                    // Search points s/m along the segment, s = 0..=m; only those whose
+                    // projection lies within r of x's (± one point for rounding) can be
+                    // within r, so only they are tried: O(r / spacing) per particle.
+                    let len = f.length();
+                    let m = (len / spacing).ceil().max(1.0);
+                    let along = (x - f.a).dot(f.b - f.a) / len;
+                    let lo = ((along - r) / len * m).floor() - 1.0;
+                    let hi = ((along + r) / len * m).ceil() + 1.0;
+                    let (lo, hi) = (lo.clamp(0.0, m) as u64, hi.clamp(0.0, m) as u64);
+                    (lo..=hi).any(|s| (x - f.a.lerp(f.b, s as f64 / m)).length() <= r)
                 }
             };
             let (flo, fhi) = (

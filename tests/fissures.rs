@@ -54,6 +54,65 @@ fn search_points_mark_a_subset_of_the_capsule() {
     );
 }
 
+/// Search points: a base particle is deleted exactly when one of the m + 1 points
+/// `a + (b − a) s/m` lies within r_d, whichever spacing and direction (the search only tries the
+/// points near each particle's projection; this checks it against trying all of them).
+#[test]
+fn search_points_delete_exactly_the_particles_near_a_point() {
+    let r = 1.2e-3;
+    for (spacing, angle) in [
+        (0.5, 30.0),
+        (0.37, 91.0),
+        (1.3, 200.0),
+        (3.1, 0.0),
+        (0.01, 45.0),
+    ] {
+        let f = Fissure::centred(Vector::new(0.025, 0.05), 0.015, f64::to_radians(angle)).unwrap();
+        let spacing = spacing * r;
+        let m = (f.length() / spacing).ceil().max(1.0);
+        let near =
+            |p: Vector| (0..=m as u64).any(|s| (p - f.a.lerp(f.b, s as f64 / m)).length() <= r);
+        let before = plate();
+        let expect: Vec<Vector> = before
+            .positions()
+            .iter()
+            .copied()
+            .filter(|&p| !near(p))
+            .collect();
+        let mut s = before.clone();
+        let pdsm = Pdsm::new(r).with_search(PdsmSearch::SearchPoints { spacing });
+        let rep = s.seed_fissures(&[f], &pdsm).unwrap();
+        assert_eq!(
+            s.positions(),
+            &expect[..],
+            "spacing {spacing}, angle {angle}"
+        );
+        assert!(rep.marked > 30);
+    }
+}
+
+/// A search-point spacing a million times finer than r_d is refused (it would only cost time),
+/// and a fissure far longer than the specimen costs the search points near the specimen only:
+/// a 10 km fissure with 1.2 µm spacing (8·10⁹ points) through a 5 × 10 cm plate finishes.
+#[test]
+fn search_point_cost_is_bounded() {
+    let r = 1.2e-3;
+    let f = Fissure::new(Vector::new(-5e3, 0.05), Vector::new(5e3, 0.05)).unwrap();
+    let fine = Pdsm::new(r).with_search(PdsmSearch::SearchPoints { spacing: 1e-7 * r });
+    match plate().seed_fissures(&[f], &fine).unwrap_err() {
+        Error::InvalidParameter { name, value, .. } => {
+            assert_eq!(name, "pdsm_spacing");
+            assert_eq!(value, 1e-7 * r);
+        }
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+    let mut s = plate();
+    let long = Pdsm::new(r).with_search(PdsmSearch::SearchPoints { spacing: 1e-3 * r });
+    let rep = s.seed_fissures(&[f], &long).unwrap();
+    let exact = plate().seed_fissures(&[f], &Pdsm::new(r)).unwrap().marked;
+    assert_eq!(rep.marked, exact);
+}
+
 #[test]
 fn crossing_touching_and_networks_of_hundreds_of_segments() {
     let r = 1.2e-3;
