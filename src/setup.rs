@@ -31,8 +31,8 @@ fn lattice(name: &'static str, cx: f64, cy: f64) -> Result<(usize, usize)> {
 }
 
 /// An empty position vector with room for `n` points, or [`Error::OutOfMemory`] where the
-/// allocator refuses (a strict-overcommit machine refuses large requests instead of killing
-/// the process later).
+/// allocator refuses (a request larger than the machine can back, or beyond the commit limit
+/// where the kernel does not overcommit), instead of aborting the process.
 fn positions_with_capacity(n: usize) -> Result<Vec<Vector>> {
     let mut v = Vec::new();
     v.try_reserve_exact(n).map_err(|_| Error::OutOfMemory {
