@@ -81,6 +81,29 @@ impl Wall {
             self.velocity
         }
     }
+    /// Time \[s\] at which the wall has travelled `distance` \[m\] (the integral of
+    /// [`velocity_at`](Wall::velocity_at)): with speed v and ramp T,
+    /// `√(2 d T / v)` while `d ≤ v T / 2`, else `d / v + T / 2`; ∞ for a wall at rest.
+    ///
+    /// ```
+    /// use iksph::{Vector, boundary::{Slip, Wall}};
+    /// let w = Wall::new(Vector::ZERO, Vector::Y, Slip::Free).moving(Vector::new(0.0, 2.0));
+    /// assert_eq!(w.time_to_travel(1.0), 0.5);
+    /// let w = w.with_ramp(1.0).unwrap();
+    /// assert_eq!(w.time_to_travel(1.0), 1.0); // covers v T / 2 = 1 m during the ramp
+    /// assert_eq!(w.time_to_travel(3.0), 2.0);
+    /// ```
+    pub fn time_to_travel(&self, distance: f64) -> f64 {
+        let v = self.velocity.length();
+        let t = self.ramp_time;
+        if v == 0.0 {
+            f64::INFINITY
+        } else if distance <= 0.5 * v * t {
+            (2.0 * distance * t / v).sqrt()
+        } else {
+            distance / v + 0.5 * t
+        }
+    }
     /// Current point on the wall \[m\].
     pub fn point(&self) -> Vector {
         self.point

@@ -212,7 +212,7 @@ fn run(path: PathBuf, out: Option<PathBuf>, resume: bool, quiet: bool, max_steps
     };
     if plan.estimated_steps > max_steps {
         eprintln!(
-            "error: {}: the run may take ≤ {} steps (bounded by {}), more than --max-steps {max_steps}; nothing was written",
+            "error: {}: the run is estimated at {} steps (bounded by {}), more than --max-steps {max_steps}; nothing was written",
             path.display(),
             plan.estimated_steps,
             plan.steps_from

@@ -404,7 +404,7 @@ fn scene_needing_more_steps_than_the_limit_is_refused_up_front() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("≤ 200 steps") && err.contains("--max-steps 100"),
+        err.contains("estimated at 200 steps") && err.contains("--max-steps 100"),
         "{err}"
     );
     assert!(!case.out().exists());

@@ -63,22 +63,105 @@ proptest! {
         picks in proptest::collection::vec((any::<prop::sample::Index>(), value()), 1..4),
         drop in proptest::collection::vec(any::<prop::sample::Index>(), 0..3),
     ) {
-        let good = coarse(BASES[base]);
-        let mut lines: Vec<String> = good.lines().map(str::to_string).collect();
-        let keyed: Vec<usize> = (0..lines.len())
-            .filter(|&i| lines[i].contains(" = ") && !lines[i].starts_with('#'))
-            .collect();
-        for (at, v) in &picks {
-            let i = keyed[at.index(keyed.len())];
-            let key = lines[i].split(" = ").next().unwrap().to_string();
-            lines[i] = format!("{key} = {v}");
-        }
-        for d in &drop {
-            let i = d.index(lines.len());
-            lines.remove(i);
-        }
-        check(&lines.join("\n"));
+        check(&perturbed(&coarse(BASES[base], 4.0), &picks, &drop));
     }
+}
+
+/// The most particle-steps one fuzzed run may plan (≈ 1 s on two threads); a perturbed scene
+/// whose plan is larger is only parsed.
+const RUN_BUDGET: f64 = 3e6;
+
+/// A perturbed scene that parses also runs: to its end, or to a typed blow-up that names the
+/// quantity, particle and step — never a panic — and either way leaves a summary. Scenes whose
+/// plan exceeds [`RUN_BUDGET`] are only parsed; at least one case in 60 must run.
+#[test]
+fn a_perturbed_scene_that_parses_runs_or_fails_typed() {
+    use std::cell::Cell;
+    let (ran, blew_up) = (Cell::new(0), Cell::new(0));
+    let cases = (
+        0..BASES.len(),
+        proptest::collection::vec((any::<prop::sample::Index>(), run_value()), 1..3),
+    );
+    let config = common::fuzz_config(160);
+    let least = config.cases / 60;
+    let mut runner = proptest::test_runner::TestRunner::new(config);
+    runner
+        .run(&cases, |(base, picks)| {
+            let text_in = perturbed(&coarse(BASES[base], 8.0), &picks, &[]);
+            let Ok(mut scene) = Scene::parse_within(&text_in, "fuzz.toml", BUDGET) else {
+                return Ok(());
+            };
+            let plan = scene.plan().unwrap();
+            if plan.particles as f64 * plan.estimated_steps as f64 > RUN_BUDGET {
+                return Ok(());
+            }
+            // The estimate assumes the initial time step; a shrinking Courant step takes more
+            // steps, so the run is capped at twice the estimate.
+            scene.time.max_steps = scene.time.max_steps.min(2 * plan.estimated_steps + 100);
+            let text = scene.to_toml();
+            let dir = tempfile::tempdir().unwrap();
+            let opts = iksph::scene::SceneRunOptions::new(dir.path().join("out"));
+            match iksph::scene::run(&scene, &text, "fuzz.toml", &opts, &mut |_| {}) {
+                Ok(_) => {}
+                Err(iksph::scene::RunError::Simulation { error, .. }) => {
+                    blew_up.set(blew_up.get() + 1);
+                    let base_lines: Vec<&str> = BASES[base].lines().collect();
+                    let changed: Vec<&str> = text_in
+                        .lines()
+                        .filter(|l| !base_lines.contains(l))
+                        .collect();
+                    eprintln!("{} blew up ({error}) with {changed:?}", SCENE_NAMES[base]);
+                }
+                Err(e) => panic!("{e}"),
+            }
+            ran.set(ran.get() + 1);
+            prop_assert!(dir.path().join("out/summary.json").exists());
+            Ok(())
+        })
+        .unwrap();
+    eprintln!(
+        "{} of the cases ran, {} of them to a typed blow-up",
+        ran.get(),
+        blew_up.get()
+    );
+    // About one case in fifteen parses with a small enough plan to run.
+    assert!(ran.get() >= least, "only {} cases ran", ran.get());
+}
+
+/// Values that keep a scene valid more often than [`value`] does: the field's own order of
+/// magnitude is unknown, so powers of ten across the physical range.
+fn run_value() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (-12i32..12).prop_map(|e| format!("1e{e}")),
+        (-12i32..12).prop_map(|e| format!("3.7e{e}")),
+        (0u64..5000).prop_map(|v| v.to_string()),
+        Just("0.0".to_string()),
+        Just("true".to_string()),
+        Just("false".to_string()),
+    ]
+}
+
+/// `good` with the values of the keyed lines `picks` select replaced, then the lines `drop`
+/// selects removed.
+fn perturbed(
+    good: &str,
+    picks: &[(prop::sample::Index, String)],
+    drop: &[prop::sample::Index],
+) -> String {
+    let mut lines: Vec<String> = good.lines().map(str::to_string).collect();
+    let keyed: Vec<usize> = (0..lines.len())
+        .filter(|&i| lines[i].contains(" = ") && !lines[i].starts_with('#'))
+        .collect();
+    for (at, v) in picks {
+        let i = keyed[at.index(keyed.len())];
+        let key = lines[i].split(" = ").next().unwrap().to_string();
+        lines[i] = format!("{key} = {v}");
+    }
+    for d in drop {
+        let i = d.index(lines.len());
+        lines.remove(i);
+    }
+    lines.join("\n")
 }
 
 /// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set; platens,
@@ -93,13 +176,24 @@ const BASES: [&str; 7] = [
     include_str!("../scenes/elastic_compression.toml"),
 ];
 
-/// `scene` with its lattice spacing `dx_m` four times coarser, so the perturbed scenes that do
-/// parse build quickly.
-fn coarse(scene: &str) -> String {
+/// Names of [`BASES`], for messages.
+const SCENE_NAMES: [&str; 7] = [
+    "single_flaw",
+    "two_flaws",
+    "flaw_array",
+    "intact_ucs",
+    "brazilian_disc",
+    "jointed_slope",
+    "elastic_compression",
+];
+
+/// `scene` with its lattice spacing `dx_m` `factor` times coarser, so the perturbed scenes that
+/// do parse build (and run) quickly.
+fn coarse(scene: &str, factor: f64) -> String {
     scene
         .lines()
         .map(|l| match l.strip_prefix("dx_m = ") {
-            Some(v) => format!("dx_m = {:e}", 4.0 * v.parse::<f64>().unwrap()),
+            Some(v) => format!("dx_m = {:e}", factor * v.parse::<f64>().unwrap()),
             None => l.to_string(),
         })
         .collect::<Vec<_>>()
@@ -110,7 +204,7 @@ fn coarse(scene: &str) -> String {
 #[test]
 fn every_coarsened_base_parses() {
     for b in BASES {
-        let text = coarse(b);
+        let text = coarse(b, 4.0);
         let s = Scene::parse_within(&text, "base.toml", BUDGET).unwrap_or_else(|e| panic!("{e}"));
         s.plan().unwrap();
     }

@@ -241,3 +241,39 @@ fn elastic_compression_scene_measures_the_plane_strain_modulus() {
     );
     assert!(outcome.record.samples.last().unwrap().time >= t_end);
 }
+
+/// `iksph check`'s step estimate follows the platens' velocity ramp: with a ramp longer than
+/// the loading (a 3.2 ms ramp at 0.25 m/s, the strain limit reached inside it) the run ends
+/// where the estimate says — without the ramp the estimate was 2.8 × short, and a fuzzed scene
+/// with a one-hour ramp planned 4 000 steps and ran for millions.
+#[test]
+fn step_estimate_follows_the_platen_ramp() {
+    let (mut s, _) = scene("intact_ucs");
+    s.specimen.dx_m = 2.5e-3;
+    let p = s.platens.as_mut().unwrap();
+    p.speed_m_s = 0.25;
+    p.ramp_s = Some(3.2e-3);
+    s.stop.post_peak_fraction = None;
+    s.output.frame_every_steps = 0;
+    s.output.vtk = false;
+    s.output.png = false;
+    let text = s.to_toml();
+    let plan = s.plan().unwrap();
+    assert_eq!(plan.steps_from, "stop.max_strain at the loading rate");
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_scene(&s, &text, dir.path());
+    let last = out.record.samples.last().unwrap();
+    let (est, every) = (
+        plan.estimated_steps as f64,
+        s.output.sample_every_steps as f64,
+    );
+    assert!(
+        (last.step as f64 - est).abs() <= every + 0.01 * est,
+        "ran {} steps (strain {}), estimated {est}",
+        last.step,
+        last.strain
+    );
+    // Inside the ramp: t = √(2 d T / v) for each platen's travel d = ε H / 2 at v / 2.
+    let t = (2.0 * 0.001 * 0.1 * 3.2e-3 / 0.125f64).sqrt();
+    assert!((est * plan.time_step_s / t - 1.0).abs() < 1e-3);
+}

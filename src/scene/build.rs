@@ -189,22 +189,26 @@ impl Built {
             bounds.push((o.max_time / dt, "time.end_time_s"));
         }
         if o.max_strain.is_finite() {
-            let rate = match (self.curve, &scene.platens, &self.gravity) {
-                (Curve::AxialStress, Some(p), _) => p.speed_m_s / self.size.y,
-                (Curve::LoadPerThickness, Some(p), _) => p.speed_m_s / self.size.x,
+            // Time at which the curve's x reaches max_strain. The platens close at the scene's
+            // speed together, each wall travelling half the closure, through its velocity ramp.
+            let platen = self.walls.first().filter(|_| scene.platens.is_some());
+            let time = match (self.curve, platen, &self.gravity) {
+                (Curve::AxialStress, Some(w), _) => {
+                    w.time_to_travel(0.5 * o.max_strain * self.size.y)
+                }
+                (Curve::LoadPerThickness, Some(w), _) => {
+                    w.time_to_travel(0.5 * o.max_strain * self.size.x)
+                }
                 (Curve::OverloadDisplacement, _, Some(_)) => scene
                     .gravity
                     .as_ref()
                     .and_then(|g| g.overload_rate_per_s)
-                    .unwrap_or(0.0),
-                (Curve::TimeDisplacement, _, _) => 1.0,
-                _ => 0.0,
+                    .map_or(f64::INFINITY, |rate| o.max_strain / rate),
+                (Curve::TimeDisplacement, _, _) => o.max_strain,
+                _ => f64::INFINITY,
             };
-            if rate > 0.0 {
-                bounds.push((
-                    o.max_strain / rate / dt,
-                    "stop.max_strain at the loading rate",
-                ));
+            if time.is_finite() {
+                bounds.push((time / dt, "stop.max_strain at the loading rate"));
             }
         }
         let (steps, from) = bounds

@@ -576,7 +576,11 @@ pub struct Plan {
     pub stable_time_step_s: f64,
     /// The time step the run starts with \[s\].
     pub time_step_s: f64,
-    /// Estimated steps (from the stop conditions and limits).
+    /// Estimated steps: the least of the stop bounds (`time.max_steps`; `time.end_time_s`;
+    /// `stop.max_strain` at the loading rate, through the platens' velocity ramp), at the
+    /// initial time step. A Courant-limited step that shrinks during the run (fast or
+    /// compressed particles) takes more steps to a time or strain bound; never more than
+    /// `time.max_steps`.
     pub estimated_steps: u64,
     /// What bounds that estimate.
     pub steps_from: &'static str,
@@ -611,7 +615,7 @@ impl std::fmt::Display for Plan {
         )?;
         writeln!(
             f,
-            "steps            ≤ {} ({})",
+            "steps            ≈ {} ({})",
             self.estimated_steps, self.steps_from
         )?;
         writeln!(
@@ -621,7 +625,7 @@ impl std::fmt::Display for Plan {
         )?;
         writeln!(
             f,
-            "run time         ≤ {} on {} thread(s)",
+            "run time         ≈ {} on {} thread(s)",
             human_seconds(self.estimated_seconds),
             self.threads
         )?;
