@@ -110,7 +110,10 @@ fn a_perturbed_scene_that_parses_runs_or_fails_typed() {
                         .lines()
                         .filter(|l| !base_lines.contains(l))
                         .collect();
-                    eprintln!("{} blew up ({error}) with {changed:?}", SCENE_NAMES[base]);
+                    eprintln!(
+                        "{} blew up ({error}) with {changed:?}",
+                        Scene::EXAMPLES[base]
+                    );
                 }
                 Err(e) => panic!("{e}"),
             }
@@ -165,7 +168,8 @@ fn perturbed(
 }
 
 /// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set; platens,
-/// gravity, PDSM modes), the base the value fuzzer perturbs.
+/// gravity, PDSM modes), the base the value fuzzer perturbs, in the order of
+/// [`Scene::EXAMPLES`].
 const BASES: [&str; 7] = [
     GOOD,
     include_str!("../scenes/two_flaws.toml"),
@@ -174,17 +178,6 @@ const BASES: [&str; 7] = [
     include_str!("../scenes/brazilian_disc.toml"),
     include_str!("../scenes/jointed_slope.toml"),
     include_str!("../scenes/elastic_compression.toml"),
-];
-
-/// Names of [`BASES`], for messages.
-const SCENE_NAMES: [&str; 7] = [
-    "single_flaw",
-    "two_flaws",
-    "flaw_array",
-    "intact_ucs",
-    "brazilian_disc",
-    "jointed_slope",
-    "elastic_compression",
 ];
 
 /// `scene` with its lattice spacing `dx_m` `factor` times coarser, so the perturbed scenes that
@@ -203,7 +196,8 @@ fn coarse(scene: &str, factor: f64) -> String {
 /// The fuzzer starts from valid scenes: each coarsened base parses and plans.
 #[test]
 fn every_coarsened_base_parses() {
-    for b in BASES {
+    for (b, name) in BASES.into_iter().zip(Scene::EXAMPLES) {
+        assert!(b.contains(&format!("name = \"{name}\"")), "{name}");
         let text = coarse(b, 4.0);
         let s = Scene::parse_within(&text, "base.toml", BUDGET).unwrap_or_else(|e| panic!("{e}"));
         s.plan().unwrap();
