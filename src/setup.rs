@@ -12,13 +12,18 @@ use crate::math::{Stress, Vector};
 /// The most lattice points a fill may visit: a simulation indexes its particles with `u32`.
 pub const MAX_LATTICE_POINTS: f64 = u32::MAX as f64;
 
+/// `(max(1, round(cx)), max(1, round(cy)))` in `f64`: the columns and rows of a lattice fill
+/// spanning `cx` × `cy` spacings.
+fn lattice_sides(cx: f64, cy: f64) -> (f64, f64) {
+    (cx.round().max(1.0), cy.round().max(1.0))
+}
+
 /// Columns and rows `(max(1, round(cx)), max(1, round(cy)))` of a lattice fill spanning `cx` × `cy`
 /// spacings, refused ([`Error::LatticeTooLarge`]) before anything is allocated or visited when
 /// their product exceeds [`MAX_LATTICE_POINTS`] (the counts are formed in `f64`, so a huge
 /// extent cannot overflow).
 fn lattice(name: &'static str, cx: f64, cy: f64) -> Result<(usize, usize)> {
-    let nx = cx.round().max(1.0);
-    let ny = cy.round().max(1.0);
+    let (nx, ny) = lattice_sides(cx, cy);
     let points = nx * ny;
     if points.is_nan() || points > MAX_LATTICE_POINTS {
         return Err(Error::LatticeTooLarge {
@@ -98,6 +103,20 @@ impl Specimen {
             }
         }
         Self::from_positions(pos, dx)
+    }
+
+    /// Lattice points a fill of a `width` × `height` box \[m\] at spacing `dx` visits (a rectangle
+    /// holds exactly these; a disc or polygon the ones inside), formed in `f64` so that no extent
+    /// overflows: what to check against a memory budget before filling.
+    ///
+    /// ```
+    /// use iksph::Specimen;
+    /// assert_eq!(Specimen::lattice_points(0.05, 0.1, 1.25e-3), 40.0 * 80.0);
+    /// assert!(Specimen::lattice_points(1e300, 1e-300, 5e-3) > 1e302); // one row of 2e302, not 4e4
+    /// ```
+    pub fn lattice_points(width: f64, height: f64, dx: f64) -> f64 {
+        let (nx, ny) = lattice_sides(width / dx, height / dx);
+        nx * ny
     }
 
     /// Disc of `radius` about `centre` \[m\]: the lattice points (of a lattice centred on the

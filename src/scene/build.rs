@@ -240,7 +240,7 @@ impl Built {
             time_step_s: dt,
             estimated_steps: steps,
             steps_from: from,
-            estimated_memory_bytes: (n as u64) * BYTES_PER_PARTICLE + 20_000_000,
+            estimated_memory_bytes: memory_estimate(n as f64) as u64,
             estimated_seconds: steps as f64 * n as f64
                 / (PARTICLE_STEPS_PER_THREAD * threads.max(1) as f64),
             threads,
@@ -277,6 +277,11 @@ fn checkpoint_schedule(out: &super::OutputSpec, particles: usize) -> String {
 
 /// Memory estimate per particle (measured 1.0–1.1 KB peak RSS, docs/performance.md).
 pub(super) const BYTES_PER_PARTICLE: u64 = 1200;
+/// Estimated peak memory \[bytes\] of a run of `n` particles: [`BYTES_PER_PARTICLE`] each and
+/// 20 MB for the process.
+fn memory_estimate(n: f64) -> f64 {
+    n * BYTES_PER_PARTICLE as f64 + 20e6
+}
 /// Throughput per thread for the estimate (3.0 × 10⁶ particle-steps/s on 2 threads measured).
 const PARTICLE_STEPS_PER_THREAD: f64 = 1.5e6;
 
@@ -762,12 +767,12 @@ fn shape(scene: &Scene, dx: f64, memory: f64) -> Check<(Specimen, Vector)> {
 }
 
 /// Refuse, before allocating anything, a lattice whose run would need more than 80 % of
-/// `have` bytes, with the estimate. The count is that of the lattice fill (columns and rows
-/// each at least 1, formed in `f64`), so a huge extent in one direction and a tiny one in the
+/// `have` bytes, with the estimate. The count is the lattice fill's own
+/// ([`Specimen::lattice_points`]), so a huge extent in one direction and a tiny one in the
 /// other cannot slip through.
 fn small_enough(w: f64, h: f64, dx: f64, have: f64) -> Check<()> {
-    let n = (w / dx).round().max(1.0) * (h / dx).round().max(1.0);
-    let need = n * BYTES_PER_PARTICLE as f64 + 20e6;
+    let n = Specimen::lattice_points(w, h, dx);
+    let need = memory_estimate(n);
     if need.is_nan() || need > 0.8 * have {
         return bad(
             "specimen.dx_m",
