@@ -5,8 +5,9 @@
 use iksph::scene::Scene;
 
 /// The scene the checkpoint target restores into (its checkpoints are the seeds in
-/// `fuzz/corpus/checkpoint/`): 10 × 20 particles, Mohr–Coulomb with stress degradation, a
-/// fissure cut, viscosity and crack contact, so that every part of a checkpoint is non-empty.
+/// `fuzz/corpus/checkpoint/`): 10 × 20 particles, Mohr–Coulomb with stress degradation and a
+/// crack band, a fissure cut, viscosity and crack contact, so that every part of a checkpoint is
+/// non-empty.
 pub const TINY_SCENE: &str = r#"name = "tiny"
 
 [specimen]
@@ -25,6 +26,7 @@ criterion = "mohr_coulomb"
 cohesion_pa = 5.95e6
 friction_angle_deg = 40.0
 tensile_strength_pa = 2e5
+fracture_energy_j_m2 = 0.05
 
 [pdsm]
 action = "cut"

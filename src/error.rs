@@ -10,6 +10,19 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
+    /// A crack band ([`crate::damage::CrackBand`]) whose softening would snap back at the
+    /// particle scale: G_f must exceed σ_t² h_b / (2E).
+    #[error(
+        "invalid parameter `fracture_energy` = {fracture_energy} J/m²: the crack band would snap back; G_f must exceed σ_t² h_b / (2E) = {minimum:.3e} J/m² at h_b = {band_width:.3e} m"
+    )]
+    CrackBandSnapBack {
+        /// The rejected G_f \[J/m²\].
+        fracture_energy: f64,
+        /// The least G_f that softens \[J/m²\].
+        minimum: f64,
+        /// The band width h_b \[m\].
+        band_width: f64,
+    },
     /// A scalar parameter is outside its admissible range (or NaN).
     #[error("invalid parameter `{name}` = {value}: {reason}")]
     InvalidParameter {

@@ -62,6 +62,7 @@ pub mod boundary;
 pub mod checkpoint;
 pub mod coupling;
 pub mod cracks;
+pub mod damage;
 pub mod effects;
 pub mod eos;
 mod error;
@@ -99,6 +100,7 @@ pub use specimen::Specimen;
 pub mod prelude {
     pub use crate::boundary::{Slip, Wall};
     pub use crate::coupling::{Coupling, DefaultCoupling, PairMask, RowMask, StressDegradation};
+    pub use crate::damage::CrackBand;
     pub use crate::effects::{
         ArtificialStress, ArtificialViscosity, CrackContact, EnergyEquation, Gravity,
         PrescribedVelocity, RepulsiveBoundary, Xsph,

@@ -273,6 +273,10 @@ pub struct Sample {
     pub kinetic_energy: f64,
     /// Elastic strain energy \[J/m\].
     pub strain_energy: f64,
+    /// Energy the crack band has dissipated \[J/m\] (0 without one;
+    /// [`Simulation::fracture_dissipation`](crate::Simulation::fracture_dissipation)).
+    #[serde(default)]
+    pub fracture_energy: f64,
 }
 
 impl PartialEq for Sample {
@@ -288,6 +292,7 @@ impl PartialEq for Sample {
             && self.shear == o.shear
             && same(self.kinetic_energy, o.kinetic_energy)
             && same(self.strain_energy, o.strain_energy)
+            && same(self.fracture_energy, o.fracture_energy)
     }
 }
 
@@ -509,6 +514,7 @@ impl Loading {
             shear,
             kinetic_energy: sim.kinetic_energy(),
             strain_energy: sim.strain_energy(),
+            fracture_energy: sim.fracture_dissipation(),
         };
         self.record.samples.push(s);
         if self.record.first_failure.is_none() && tensile + shear > 0 {

@@ -15,6 +15,7 @@
 //! | `sigma_1`, `sigma_2`, `sigma_3` | 1 | Pa, in-plane major, in-plane minor, out-of-plane σ_zz |
 //! | `failure_mode` | 1 (Int32) | 0 intact, 1 tensile, 2 shear, 3 pre-existing |
 //! | `failure_time` | 1 | s; −1 for particles that have not failed |
+//! | `damage` | 1 | crack-band damage D ∈ \[0, 1\] ([`crate::damage`]); without a band 1 for failed particles, else 0 |
 //! | `crack_id` | 1 (Int32) | the crack ([`crate::cracks`], ≥ 3 connected failed particles) it belongs to at this frame, numbered by first failure; −1 none |
 //! | `material` | 1 (Int32) | material id |
 //!
@@ -119,6 +120,11 @@ impl Frame {
                 .collect(),
             _ => vec![-1.0; n],
         };
+        let damage: Vec<f64> = match (sim.damage(), sim.failure_modes()) {
+            (Some(d), _) => d.to_vec(),
+            (None, Some(m)) => m.iter().map(|m| 1.0 - m.xi()).collect(),
+            (None, None) => vec![0.0; n],
+        };
         let crack_id = crate::cracks::FailureMap::of(sim).map_or_else(
             || vec![-1; n],
             |m| crate::cracks::crack_ids(&m, &crate::cracks::CrackOptions::default()),
@@ -144,6 +150,7 @@ impl Frame {
                     values: modes,
                 },
                 f("failure_time", 1, times),
+                f("damage", 1, damage),
                 Array::I32 {
                     name: "crack_id".into(),
                     values: crack_id,

@@ -2,6 +2,7 @@
 
 use super::{RockSim, paper_rock, paper_strength, platen_sim};
 use crate::coupling::{Coupling, DefaultCoupling};
+use crate::damage::CrackBand;
 use crate::error::Result;
 use crate::failure::MohrCoulomb;
 use crate::loading::{Curve, LoadingOptions, Record, Sample};
@@ -28,6 +29,9 @@ pub struct Brazilian {
     pub platen_speed: f64,
     /// Artificial viscosity (α, β).
     pub viscosity: (f64, f64),
+    /// Tensile softening over a crack band ([`paper_crack_band`](super::paper_crack_band) by
+    /// default; `None`: tensile failure is instantaneous, the paper's method).
+    pub crack_band: Option<CrackBand>,
 }
 
 impl Brazilian {
@@ -41,6 +45,7 @@ impl Brazilian {
             strength: paper_strength(),
             platen_speed: 0.012,
             viscosity: (0.3, 0.3),
+            crack_band: Some(super::paper_crack_band()),
         }
     }
     /// Hondros factor for the centre tensile stress, `(sin 2α − α)/α` (0.960 at 2α = 20°).
@@ -75,7 +80,7 @@ impl Brazilian {
         platen_sim(
             self.specimen()?,
             self.rock,
-            self.strength,
+            (self.strength, self.crack_band),
             coupling,
             (self.platen_speed, 5.0 * self.transit_time()),
             self.viscosity,

@@ -3,6 +3,7 @@
 
 use super::{H_OVER_DX, RockSim, paper_rock, paper_strength, platen_sim};
 use crate::coupling::{Coupling, DefaultCoupling};
+use crate::damage::CrackBand;
 use crate::error::Result;
 use crate::failure::MohrCoulomb;
 use crate::fissure::{Fissure, Pdsm, PdsmReport};
@@ -36,6 +37,9 @@ pub struct Compression {
     pub platen_speed: f64,
     /// Artificial viscosity (α, β).
     pub viscosity: (f64, f64),
+    /// Tensile softening over a crack band ([`paper_crack_band`](super::paper_crack_band) by
+    /// default; `None`: tensile failure is instantaneous, the paper's method).
+    pub crack_band: Option<CrackBand>,
 }
 
 impl Compression {
@@ -51,6 +55,7 @@ impl Compression {
             strength: paper_strength(),
             platen_speed: 0.75 * height,
             viscosity: (0.3, 0.3),
+            crack_band: Some(super::paper_crack_band()),
         }
     }
 
@@ -151,7 +156,7 @@ impl Compression {
         platen_sim(
             specimen,
             self.rock,
-            self.strength,
+            (self.strength, self.crack_band),
             coupling,
             (self.platen_speed, 5.0 * self.transit_time()),
             self.viscosity,

@@ -35,6 +35,7 @@
 //! usually fine).
 
 use crate::coupling::DefaultCoupling;
+use crate::damage::CrackBand;
 use crate::effects::{ArtificialViscosity, CrackContact};
 use crate::eos::MieGruneisen;
 use crate::error::Result;
@@ -68,6 +69,19 @@ pub fn slope_strength() -> MohrCoulomb {
     MohrCoulomb::new(6e6, 40f64.to_radians(), 0.3e6).expect("valid strength")
 }
 
+/// The specimens' crack band (issue 16, [`crate::damage`]): G_f = 5 J/m², E of the paper's rock,
+/// h_b = 2 Δx. The paper gives no fracture energy; 5 J/m² is what the paper's σ_t = 2 MPa implies
+/// through Zhang's (2002) rock correlation σ_t ≈ 6.88 K_Ic (K_Ic ≈ 0.29 MPa√m) and Irwin's
+/// G = K_Ic² (1 − ν²)/E = 4.9 J/m² (plane strain). Why the specimens use it: docs/fracture.md.
+pub fn paper_crack_band() -> CrackBand {
+    CrackBand::new(
+        5.0,
+        paper_rock().youngs_modulus(),
+        CrackBand::DEFAULT_BAND_WIDTH_OVER_DX,
+    )
+    .expect("valid crack band")
+}
+
 /// Effects every specimen runs with.
 pub type SpecimenEffects = (ArtificialViscosity, CrackContact);
 
@@ -81,17 +95,18 @@ pub const H_OVER_DX: f64 = 1.2;
 
 /// A specimen between two frictionless rigid platens (its bottom and top faces), closing at
 /// `speed` \[m/s\] after a ramp of `ramp` \[s\], with the specimens' numerics: cubic spline,
-/// h = 1.2 Δx, Mie–Grüneisen, `strength`, the coupling, viscosity (α, β) and crack contact.
+/// h = 1.2 Δx, Mie–Grüneisen, `strength` and the crack band (if any), the coupling, viscosity
+/// (α, β) and crack contact.
 fn platen_sim<C: crate::coupling::Coupling>(
     specimen: Specimen,
     rock: Elastic,
-    strength: MohrCoulomb,
+    (strength, crack_band): (MohrCoulomb, Option<CrackBand>),
     coupling: C,
     (speed, ramp): (f64, f64),
     viscosity: (f64, f64),
 ) -> Result<RockSim<C>> {
     let [bottom, top] = crate::loading::compression_platens(&specimen, speed, ramp)?;
-    Simulation::builder(specimen)
+    let mut b = Simulation::builder(specimen)
         .material(Material::elastic(rock).with_failure(strength))
         .coupling(coupling)
         .smoothing_ratio(H_OVER_DX)
@@ -100,6 +115,9 @@ fn platen_sim<C: crate::coupling::Coupling>(
         .effects((
             ArtificialViscosity::new(viscosity.0, viscosity.1)?,
             CrackContact::default(),
-        ))
-        .build()
+        ));
+    if let Some(band) = crack_band {
+        b = b.crack_band(band);
+    }
+    b.build()
 }

@@ -99,6 +99,7 @@ pub fn write_history(dir: &Path, rec: &Record) -> std::io::Result<PathBuf> {
                 s.shear as f64,
                 s.kinetic_energy,
                 s.strain_energy,
+                s.fracture_energy,
             ]
         })
         .collect();
@@ -116,6 +117,7 @@ pub fn write_history(dir: &Path, rec: &Record) -> std::io::Result<PathBuf> {
             "shear",
             "kinetic_energy_j_per_m",
             "strain_energy_j_per_m",
+            "fracture_energy_j_per_m",
         ],
         &rows,
     )?;
@@ -392,6 +394,14 @@ pub fn write_summary(dir: &Path, report: &Report<'_>, extra: Extra) -> std::io::
     summary.insert("shear_failures_at_peak".into(), peak.shear.into());
     let last = rec.samples.last().copied().unwrap_or_default();
     summary.insert("tensile_failures_at_end".into(), last.tensile.into());
+    summary.insert(
+        "fracture_energy_at_peak_j_per_m".into(),
+        peak.fracture_energy.into(),
+    );
+    summary.insert(
+        "fracture_energy_at_end_j_per_m".into(),
+        last.fracture_energy.into(),
+    );
     summary.insert("shear_failures_at_end".into(), last.shear.into());
     summary.insert(
         "max_kinetic_to_strain_energy_to_peak".into(),

@@ -78,6 +78,8 @@ fn field_of(name: &str) -> Option<&'static str> {
         "cohesion" => "failure.cohesion_pa",
         "friction_angle" => "failure.friction_angle_deg",
         "tensile_strength" => "failure.tensile_strength_pa",
+        "fracture_energy" => "failure.fracture_energy_j_m2",
+        "band_width_over_dx" => "failure.band_width_dx",
         "viscosity_alpha" => "effects.viscosity.alpha",
         "viscosity_beta" => "effects.viscosity.beta",
         "artificial_stress_epsilon" => "effects.artificial_stress.epsilon",
@@ -102,6 +104,7 @@ pub(super) fn lib(default: &str) -> impl Fn(crate::Error) -> (String, String) + 
             crate::Error::InvalidParameter { name, .. } => field_of(name).unwrap_or(default),
             crate::Error::NonFiniteInput { name, .. } => field_of(name).unwrap_or(default),
             crate::Error::TimeStepTooLarge { .. } => "time.step_s",
+            crate::Error::CrackBandSnapBack { .. } => "failure.fracture_energy_j_m2",
             crate::Error::DegeneratePolygon { .. }
             | crate::Error::SelfIntersectingPolygon { .. } => "specimen.vertices_m",
             _ => default,

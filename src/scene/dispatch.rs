@@ -88,6 +88,9 @@ where
         .time_step(b.time_step)
         .gradient_correction(e.gradient_correction)
         .corrected_momentum(e.corrected_momentum);
+    if let Some(band) = b.crack_band {
+        builder = builder.crack_band(band);
+    }
     for w in &b.walls {
         builder = builder.wall(w.clone());
     }

@@ -8,6 +8,7 @@ use super::spec::{
     StopSpec, TimeSpec, ViscositySpec,
 };
 use crate::coupling::CouplingKind;
+use crate::damage::CrackBand;
 use crate::failure::MohrCoulomb;
 use crate::fissure::Fissure;
 use crate::material::Elastic;
@@ -30,7 +31,7 @@ fn material_of(rock: &Elastic) -> MaterialSpec {
     }
 }
 
-fn failure_of(s: &MohrCoulomb) -> FailureSpec {
+fn failure_of(s: &MohrCoulomb, band: Option<&CrackBand>) -> FailureSpec {
     FailureSpec {
         criterion: CriterionKind::MohrCoulomb,
         cohesion_pa: Some(s.cohesion()),
@@ -38,6 +39,8 @@ fn failure_of(s: &MohrCoulomb) -> FailureSpec {
         tensile_strength_pa: Some(s.tensile_strength()),
         coupling: CouplingKind::StressDegradation,
         nonlocal: false,
+        fracture_energy_j_m2: band.map(CrackBand::fracture_energy),
+        band_width_dx: band.map(CrackBand::band_width_over_dx),
     }
 }
 
@@ -96,7 +99,7 @@ fn viscosity(v: (f64, f64)) -> Option<ViscositySpec> {
 fn compression_scene(c: &Compression, description: &str) -> Scene {
     let mut s = base_scene(c.name, description, rectangle(c.width, c.height, c.dx));
     s.material = material_of(&c.rock);
-    s.failure = failure_of(&c.strength);
+    s.failure = failure_of(&c.strength, c.crack_band.as_ref());
     s.pdsm.radius_over_h = c.pdsm_radius_over_h;
     s.fissures = c.fissures.iter().map(segment).collect();
     s.platens = Some(PlatenSpec {
@@ -160,7 +163,7 @@ fn brazilian_scene() -> Scene {
         },
     );
     s.material = material_of(&b.rock);
-    s.failure = failure_of(&b.strength);
+    s.failure = failure_of(&b.strength, b.crack_band.as_ref());
     s.platens = Some(PlatenSpec {
         speed_m_s: b.platen_speed,
         ramp_s: Some(5.0 * b.transit_time()),
@@ -194,7 +197,7 @@ fn slope_scene() -> Scene {
         },
     );
     s.material = material_of(&sl.rock);
-    s.failure = failure_of(&sl.strength);
+    s.failure = failure_of(&sl.strength, None);
     s.fissures = sl.joints.iter().map(segment).collect();
     s.rollers = vec![Side::Bottom, Side::Left, Side::Right];
     s.gravity = Some(GravitySpec {

@@ -208,6 +208,14 @@ pub struct FailureSpec {
     /// off).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub nonlocal: bool,
+    /// Fracture energy G_f \[J/m²\]: tensile failure softens over a crack band
+    /// (`Builder::crack_band`, [`crate::damage`]); absent: tensile failure is instantaneous.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fracture_energy_j_m2: Option<f64>,
+    /// Crack-band width h_b / Δx (default 2, `CrackBand::DEFAULT_BAND_WIDTH_OVER_DX`; only with
+    /// `fracture_energy_j_m2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_width_dx: Option<f64>,
 }
 
 /// What PDSM does to the particles near a fissure.

@@ -8,6 +8,7 @@ use super::checks::{Check, bad, finite, lib, non_negative, point, positive, requ
 use super::spec::{CriterionKind, EosKind, MaterialSpec, Shape, Side, SpecimenSpec};
 use crate::boundary::{Slip, Wall};
 use crate::coupling::CouplingKind;
+use crate::damage::CrackBand;
 use crate::effects::{ArtificialStress, ArtificialViscosity, CrackContact, Gravity, Xsph};
 use crate::eos::{EosPoint, EquationOfState, Linear, MieGruneisen};
 use crate::failure::MohrCoulomb;
@@ -93,6 +94,8 @@ pub struct Built {
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
     pub nonlocal_failure: bool,
+    /// Tensile failure softens over this crack band.
+    pub crack_band: Option<CrackBand>,
     /// Platens first (bottom, top), then rollers.
     pub walls: Vec<Wall>,
     /// The effects.
@@ -118,6 +121,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     let (dx, h_over_dx) = discretisation(&scene.specimen)?;
     let (rock, eos) = material(&scene.material)?;
     let strength = strength(scene)?;
+    let crack_band = crack_band(scene, &rock, strength.as_ref(), dx)?;
     let (mut specimen, size) = super::shape::shape(scene, dx, memory)?;
     let (fissures, pdsm_marked) =
         super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
@@ -139,6 +143,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         strength,
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
+        crack_band,
         walls,
         effects,
         h_over_dx,
@@ -229,6 +234,45 @@ fn strength(scene: &Scene) -> Check<Option<MohrCoulomb>> {
             ))
         }
     }
+}
+
+/// The crack band of `[failure] fracture_energy_j_m2` (and `band_width_dx`), refused when it
+/// would snap back at the tensile strength and spacing.
+fn crack_band(
+    scene: &Scene,
+    rock: &Elastic,
+    strength: Option<&MohrCoulomb>,
+    dx: f64,
+) -> Check<Option<CrackBand>> {
+    let f = &scene.failure;
+    let Some(g) = f.fracture_energy_j_m2 else {
+        unused(
+            "failure.band_width_dx",
+            &f.band_width_dx,
+            "without failure.fracture_energy_j_m2",
+        )?;
+        return Ok(None);
+    };
+    let field = "failure.fracture_energy_j_m2";
+    let Some(strength) = strength else {
+        return bad(
+            field,
+            "needs a failure criterion (criterion = \"mohr_coulomb\")",
+        );
+    };
+    let band = CrackBand::new(
+        positive(field, g)?,
+        rock.youngs_modulus(),
+        positive(
+            "failure.band_width_dx",
+            f.band_width_dx
+                .unwrap_or(CrackBand::DEFAULT_BAND_WIDTH_OVER_DX),
+        )?,
+    )
+    .map_err(lib(field))?;
+    band.check_no_snap_back(strength.tensile_strength(), dx)
+        .map_err(lib(field))?;
+    Ok(Some(band))
 }
 
 /// Platens first (bottom, top), then rollers.

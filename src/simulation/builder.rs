@@ -4,6 +4,7 @@
 use super::{Derived, Fracture, MAX_COURANT, Rates, Simulation, State, TimeStep};
 use crate::boundary::Wall;
 use crate::coupling::{Coupling, DefaultCoupling};
+use crate::damage::CrackBand;
 use crate::effects::Effect;
 use crate::eos::{EquationOfState, MieGruneisen};
 use crate::error::{Error, Result, in_range};
@@ -37,6 +38,7 @@ struct Options {
     correction: bool,
     corrected_momentum: bool,
     nonlocal_failure: bool,
+    crack_band: Option<CrackBand>,
     domain: Option<(Vector, Vector)>,
     skin_over_h: f64,
     clump: Option<f64>,
@@ -63,6 +65,7 @@ impl Simulation {
                 correction: false,
                 corrected_momentum: false,
                 nonlocal_failure: false,
+                crack_band: None,
                 domain: None,
                 skin_over_h: 0.1,
                 clump: None,
@@ -179,6 +182,15 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
         self.options.nonlocal_failure = on;
         self
     }
+    /// Crack band (issue 16, [`crate::damage`]): a particle the criterion reports in tension
+    /// softens linearly over the fracture strain ε_f = 2 G_f / (σ_0 h_b) instead of failing at
+    /// once, so a crack dissipates the fracture energy G_f per unit length whatever Δx. Needs a
+    /// failure criterion (ignored by [`NoFailure`](crate::failure::NoFailure)); costs a damage
+    /// and a softening record per particle and a branch in the particle pass. Off by default.
+    pub fn crack_band(mut self, band: CrackBand) -> Self {
+        self.options.crack_band = Some(band);
+        self
+    }
     /// Clumping monitor: after every step, if two particles are closer than
     /// `min_distance_over_dx · Δx`, the step returns [`Error::Clumping`] naming them (the
     /// tensile instability pairs particles up long before values go non-finite; PHYSICS.md C4).
@@ -289,6 +301,7 @@ where
             correction: o.correction || o.corrected_momentum,
             corrected_momentum: o.corrected_momentum,
             nonlocal_failure: o.nonlocal_failure,
+            crack_band: if F::ACTIVE { o.crack_band } else { None },
             domain,
             time: 0.0,
             step: 0,
@@ -312,6 +325,16 @@ where
             clump,
             n0: Vec::new(),
         };
+        if sim.crack_band.is_some() {
+            let n = sim.fr.mode.len();
+            sim.fr.softening = vec![crate::damage::Softening::default(); n];
+            sim.fr.damage = sim
+                .fr
+                .mode
+                .iter()
+                .map(|m| if m.is_failed() { 1.0 } else { 0.0 })
+                .collect();
+        }
         if sim.corrected_momentum {
             sim.de.correction = vec![Matrix::IDENTITY; sim.st.position.len()];
         }
@@ -393,6 +416,8 @@ fn arrays<F: FailureCriterion, X: Effect>(
         } else {
             Vec::new()
         },
+        softening: Vec::new(),
+        damage: Vec::new(),
     };
     let de = Derived {
         mass: st.density.iter().map(|&r| r * dx * dx).collect(),

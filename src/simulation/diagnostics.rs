@@ -185,6 +185,32 @@ where
             Some(&self.fr.time)
         }
     }
+    /// Damage D ∈ \[0, 1\] of each particle under a crack band ([`crate::Builder::crack_band`]):
+    /// 0 intact, between 0 and 1 softening, 1 failed; `None` without a crack band.
+    pub fn damage(&self) -> Option<&[f64]> {
+        if self.fr.damage.is_empty() {
+            None
+        } else {
+            Some(&self.fr.damage)
+        }
+    }
+    /// Energy the crack band has dissipated so far, `Σ_i V_i g(κ_i)` \[J per m of thickness\]
+    /// with g the dissipated density of [`CrackBand::dissipated`](crate::damage::CrackBand::dissipated)
+    /// and V_i = m_i/ρ_i; divided by a crack length it is the energy per unit crack area to set
+    /// against G_f. 0 without a crack band.
+    pub fn fracture_dissipation(&self) -> f64 {
+        let Some(cb) = self.crack_band.as_ref() else {
+            return 0.0;
+        };
+        self.fr
+            .softening
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                self.de.mass[i] / self.st.density[i] * cb.dissipated(s.onset, s.peak, self.dx)
+            })
+            .sum()
+    }
     /// Mark particle i as failed in `mode` now (e.g. a hand-made pre-existing crack); ignored
     /// when the simulation holds no failure state (see [`Self::failure_modes`]: flag particles
     /// on the [`Specimen`](crate::Specimen) before building instead).
@@ -288,7 +314,7 @@ where
     }
     /// A 64-bit digest (FNV-1a over the IEEE bit patterns) of the integrated state: time, step
     /// count, last Δt, positions, velocities, densities, deviatoric stresses, energies, failure
-    /// modes and times, and each wall's displacement and reaction. Two runs with equal digests
+    /// modes and times, damage (crack band), and each wall's displacement and reaction. Two runs with equal digests
     /// hold the same bits (up to a 2⁻⁶⁴ collision); one flipped bit anywhere changes it.
     pub fn state_digest(&self) -> u64 {
         let mut h = Fnv1a::default();
@@ -301,6 +327,7 @@ where
         h.f64s(self.st.energy.iter().copied());
         h.words(self.fr.mode.iter().map(|&m| m as u64));
         h.f64s(self.fr.time.iter().copied());
+        h.f64s(self.fr.damage.iter().copied());
         for w in &self.walls {
             h.vectors(&[w.displacement(), w.reaction()]);
         }

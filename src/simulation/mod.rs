@@ -132,6 +132,8 @@ pub struct Simulation<
     corrected_momentum: bool,
     /// The failure criterion sees the kernel-averaged stress.
     nonlocal_failure: bool,
+    /// Tensile failure softens over a crack band (`Builder::crack_band`).
+    crack_band: Option<crate::damage::CrackBand>,
     domain: (Vector, Vector),
     time: f64,
     step: u64,
@@ -179,6 +181,9 @@ struct Fracture<H> {
     mode: Vec<FailureMode>,
     time: Vec<f64>,
     history: Vec<H>,
+    /// Crack-band state and damage D per particle (empty without a crack band).
+    softening: Vec<crate::damage::Softening>,
+    damage: Vec<f64>,
 }
 
 /// Quantities derived from the state at each rate evaluation.

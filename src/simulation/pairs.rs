@@ -235,11 +235,28 @@ where
 
     /// Pressure and deviatoric stress particle i carries into the pair sums (degraded by the
     /// fracture coupling when it has failed).
+    ///
+    /// A softening particle of a crack band (damage 0 < D < 1, still intact) carries
+    /// `(1 − D) p` where p < 0 and `(1 − D) S` ([`crate::damage`]).
     #[inline]
     pub(super) fn carried(&self, i: usize, pressure: f64) -> (f64, Stress) {
-        if C::DEGRADES && self.fracture_on() {
-            self.coupling
-                .degrade(self.fr.mode[i], pressure, self.st.stress[i])
+        if !self.fracture_on() {
+            return (pressure, self.st.stress[i]);
+        }
+        let mode = self.fr.mode[i];
+        if self.crack_band.is_some() && !mode.is_failed() {
+            let d = self.fr.damage[i];
+            if d > 0.0 {
+                let p = if pressure < 0.0 {
+                    (1.0 - d) * pressure
+                } else {
+                    pressure
+                };
+                return (p, self.st.stress[i] * (1.0 - d));
+            }
+        }
+        if C::DEGRADES {
+            self.coupling.degrade(mode, pressure, self.st.stress[i])
         } else {
             (pressure, self.st.stress[i])
         }

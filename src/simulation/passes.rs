@@ -2,10 +2,11 @@
 
 use super::{CHUNK, Simulation, TimeStep, chunks};
 use crate::coupling::Coupling;
+use crate::damage::Softening;
 use crate::effects::Effect;
 use crate::eos::EquationOfState;
 use crate::error::{Error, Result};
-use crate::failure::{FailureCriterion, FailureInput};
+use crate::failure::{FailureCriterion, FailureInput, FailureMode};
 use crate::kernel::Kernel;
 use crate::math::{Stress, Vector};
 use crate::neighbour::{NeighbourSearch, for_each_row_mut};
@@ -387,41 +388,76 @@ where
         } else {
             Vec::new()
         };
+        let mut soft = std::mem::take(&mut self.fr.softening);
+        let mut damage = std::mem::take(&mut self.fr.damage);
         let this = &*self;
-        mode.par_iter_mut()
+        let each = |i: usize,
+                    m: &mut FailureMode,
+                    ft: &mut f64,
+                    h: &mut F::History,
+                    s: &mut Stress,
+                    band: Option<(&mut Softening, &mut f64)>| {
+            if m.is_failed() {
+                return;
+            }
+            let mat = &this.materials[this.de.material[i] as usize];
+            let (sigma, p) = if this.nonlocal_failure {
+                averaged[i]
+            } else {
+                let p = this.pressure_now(i);
+                (s.total(p), p)
+            };
+            let principal = sigma.principal();
+            let input = FailureInput {
+                stress: sigma,
+                principal,
+                pressure: p,
+                dt,
+                time: t,
+            };
+            let mut new = mat.failure.check(&input, h);
+            if let (Some((sf, d)), Some(cb)) = (band, this.crack_band.as_ref()) {
+                // Tension softens over the band; shear still fails at once.
+                if new == FailureMode::Tensile && sf.onset == 0.0 {
+                    sf.onset = principal.major.max(f64::MIN_POSITIVE);
+                }
+                if sf.onset > 0.0 && new != FailureMode::Shear {
+                    sf.peak = sf.peak.max(principal.major).max(sf.onset);
+                    *d = cb.damage(sf.onset, sf.peak, this.dx);
+                    new = if *d >= 1.0 {
+                        FailureMode::Tensile
+                    } else {
+                        FailureMode::Intact
+                    };
+                }
+                if new.is_failed() {
+                    *d = 1.0;
+                }
+            }
+            if new.is_failed() {
+                *m = new;
+                *ft = t;
+                if C::DEGRADES {
+                    // A degraded particle carries no deviatoric stress from now on.
+                    *s = Stress::ZERO;
+                }
+            }
+        };
+        let rows = mode
+            .par_iter_mut()
             .with_min_len(min)
             .zip(time.par_iter_mut())
             .zip(hist.par_iter_mut())
             .zip(stress.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (((m, ft), h), s))| {
-                if m.is_failed() {
-                    return;
-                }
-                let mat = &this.materials[this.de.material[i] as usize];
-                let (sigma, p) = if this.nonlocal_failure {
-                    averaged[i]
-                } else {
-                    let p = this.pressure_now(i);
-                    (s.total(p), p)
-                };
-                let input = FailureInput {
-                    stress: sigma,
-                    principal: sigma.principal(),
-                    pressure: p,
-                    dt,
-                    time: t,
-                };
-                let new = mat.failure.check(&input, h);
-                if new.is_failed() {
-                    *m = new;
-                    *ft = t;
-                    if C::DEGRADES {
-                        // A degraded particle carries no deviatoric stress from now on.
-                        *s = Stress::ZERO;
-                    }
-                }
-            });
+            .enumerate();
+        if this.crack_band.is_some() {
+            rows.zip(soft.par_iter_mut().zip(damage.par_iter_mut()))
+                .for_each(|((i, (((m, ft), h), s)), (sf, d))| each(i, m, ft, h, s, Some((sf, d))));
+        } else {
+            rows.for_each(|(i, (((m, ft), h), s))| each(i, m, ft, h, s, None));
+        }
+        self.fr.softening = soft;
+        self.fr.damage = damage;
         self.st.stress = stress;
         self.fr.mode = mode;
         self.fr.time = time;

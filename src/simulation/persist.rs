@@ -2,7 +2,7 @@
 //!
 //! What a step carries into the next, and so what a checkpoint holds: time, step count, the
 //! last time step (the kick uses ½(dt_{n−1} + dt_n)), x, v, ρ, S, e, failure modes, failure
-//! times and criterion histories, the signal speeds of the last particle pass and the largest
+//! times, criterion histories and the crack band's softening records and damage, the signal speeds of the last particle pass and the largest
 //! viscous |μ_ij| of the last force evaluation (the next time step is chosen from them), the
 //! positions at the last neighbour build and the rebuild count
 //! (the Verlet list is rebuilt from exactly those positions, so its pair order, and with it
@@ -49,6 +49,8 @@ where
             .put(&self.fr.mode)?
             .put(&self.fr.time)?
             .put(&self.fr.history)?
+            .put(&self.fr.softening)?
+            .put(&self.fr.damage)?
             .put(&self.de.signal_speed)?
             .put(&self.de.mu_max)?
             .put(&self.x_build)?;
@@ -80,6 +82,9 @@ where
         let mode = d.vec_of_len("failure mode", self.fr.mode.len())?;
         let ftime = d.vec_of_len("failure time", self.fr.time.len())?;
         let history = d.vec_of_len("failure history", self.fr.history.len())?;
+        let softening: Vec<crate::damage::Softening> =
+            d.vec_of_len("crack-band softening", self.fr.softening.len())?;
+        let damage: Vec<f64> = d.vec_of_len("damage", self.fr.damage.len())?;
         let signal: Vec<f64> = d.vec_of_len("signal speed", n)?;
         let mu_max: Vec<f64> = d.vec_of_len("viscous signal", self.de.mu_max.len())?;
         let x_build: Vec<Vector> = d.vec_of_len("neighbour-build position", n)?;
@@ -112,6 +117,10 @@ where
                 && signal[i].is_finite()
                 && mu_max.get(i).is_none_or(|m| m.is_finite())
                 && energy.get(i).is_none_or(|e| e.is_finite())
+                && damage.get(i).is_none_or(|d| (0.0..=1.0).contains(d))
+                && softening
+                    .get(i)
+                    .is_none_or(|s| s.onset.is_finite() && s.peak.is_finite() && s.onset >= 0.0)
         };
         if let Some(i) = (0..n).find(|&i| !healthy(i)) {
             return Err(d.malformed(format!(
@@ -130,6 +139,8 @@ where
         self.fr.mode = mode;
         self.fr.time = ftime;
         self.fr.history = history;
+        self.fr.softening = softening;
+        self.fr.damage = damage;
         self.de.signal_speed = signal;
         self.de.mu_max = mu_max;
         self.x_build = x_build;

@@ -64,6 +64,10 @@ pub trait SimulationView: Send {
     fn failure_times(&self) -> Option<&[f64]>;
     /// Walls with their displacements and reactions.
     fn walls(&self) -> &[Wall];
+    /// Crack-band damage, `None` without a crack band ([`Simulation::damage`]).
+    fn damage(&self) -> Option<&[f64]>;
+    /// Energy the crack band has dissipated \[J/m\] ([`Simulation::fracture_dissipation`]).
+    fn fracture_dissipation(&self) -> f64;
     /// Pressure of particle i \[Pa\].
     fn pressure(&self, i: usize) -> f64;
     /// Total stress of particle i as it enters the pair sums \[Pa\] ([`Simulation::stress`]).
@@ -130,6 +134,12 @@ where
     }
     fn material_ids(&self) -> &[u16] {
         Simulation::material_ids(self)
+    }
+    fn damage(&self) -> Option<&[f64]> {
+        Simulation::damage(self)
+    }
+    fn fracture_dissipation(&self) -> f64 {
+        Simulation::fracture_dissipation(self)
     }
     fn failure_modes(&self) -> Option<&[FailureMode]> {
         Simulation::failure_modes(self)

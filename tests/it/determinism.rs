@@ -107,7 +107,8 @@ fn morton_order_changes_results_only_by_round_off() {
 }
 
 /// A fracturing, energy-conserving simulation with a moving platen (every kind of state a
-/// checkpoint must carry: failure modes and times, specific energy, wall displacement).
+/// checkpoint must carry: failure modes and times, crack-band softening, specific energy, wall
+/// displacement).
 fn fracturing() -> Simulation<
     CubicSpline,
     MieGruneisen,
@@ -129,6 +130,8 @@ fn fracturing() -> Simulation<
     Simulation::builder(s)
         .material(Material::elastic(common::rock()).with_failure(strength))
         .coupling(PairMask)
+        // A crack band: the softening records and damage are checkpointed too.
+        .crack_band(CrackBand::new(1e-3, common::rock().youngs_modulus(), 2.0).unwrap())
         .wall(b)
         .wall(t)
         .effects((
@@ -152,6 +155,10 @@ fn a_restored_simulation_steps_to_the_same_bits() {
     assert!(
         a.failure_modes().unwrap().iter().any(|m| m.is_failed()),
         "the test must cover failure"
+    );
+    assert!(
+        a.damage().unwrap().iter().any(|&d| d > 0.0 && d < 1.0),
+        "the test must cover softening"
     );
     let mut b = fracturing();
     let mut d = iksph::checkpoint::Decoder::new(e.as_bytes());

@@ -11,6 +11,7 @@ mod checkpoint;
 mod cli;
 mod conservation;
 mod cracks;
+mod damage;
 mod determinism;
 mod effects;
 mod errors;

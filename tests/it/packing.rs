@@ -124,8 +124,9 @@ fn scene_packing_builds_its_fill() {
     assert!(e.field.contains("packing"), "{e}");
 }
 
-/// Run the single-flaw scene (or `name`) at `dx` with `packing`, the nonlocal failure check and
-/// the corrected momentum as given; the summary the run writes.
+/// Run the single-flaw scene (or `name`) at `dx` with `packing`; with `nonlocal`, the nonlocal
+/// failure check and the corrected momentum instead of the crack band; the summary the run
+/// writes.
 fn run_specimen(name: &str, dx: f64, packing: &str, nonlocal: bool) -> serde_json::Value {
     let mut s = Scene::example(name).unwrap();
     s.specimen.dx_m = dx;
@@ -135,6 +136,11 @@ fn run_specimen(name: &str, dx: f64, packing: &str, nonlocal: bool) -> serde_jso
     };
     s.failure.nonlocal = nonlocal;
     s.effects.corrected_momentum = nonlocal;
+    if nonlocal {
+        // The nonlocal check as measured before the crack band (docs/fracture.md).
+        s.failure.fracture_energy_j_m2 = None;
+        s.failure.band_width_dx = None;
+    }
     let text = s.to_toml();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
@@ -187,5 +193,42 @@ fn square_and_hexagonal_packings_agree_with_the_nonlocal_check() {
             );
             assert!(far.is_some_and(|f| f.abs() < 15.0), "far direction {far:?}");
         }
+    }
+}
+
+/// Issue 16, target 1 with the specimens' default crack band (docs/fracture.md): specimen (1) at
+/// 2.5 mm on the square and the hexagonal packing peaks within 7 % (measured 6.26 and
+/// 6.22 MPa; without the band 7.05 and 5.74), first fails in tension, and the wings' far
+/// directions agree within 10°. (At 1.25 mm they differ by 9.6 %, at 0.625 mm by 2.2 %.)
+#[test]
+fn square_and_hexagonal_packings_agree_with_the_crack_band() {
+    let sq = run_specimen("single_flaw", 2.5e-3, "square", false);
+    let hex = run_specimen("single_flaw", 2.5e-3, "hexagonal", false);
+    let peak = |v: &serde_json::Value| v["peak_stress"].as_f64().unwrap();
+    println!(
+        "single flaw at 2.5 mm, crack band: square {:.3} MPa, hexagonal {:.3} MPa",
+        peak(&sq) / 1e6,
+        peak(&hex) / 1e6
+    );
+    assert!((peak(&hex) / peak(&sq) - 1.0).abs() < 0.07);
+    let far = |v: &serde_json::Value| -> Vec<f64> {
+        v["tips"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| {
+                t["far_direction_deg"]
+                    .as_f64()
+                    .expect("a wing at every tip")
+            })
+            .collect()
+    };
+    let (a, b) = (far(&sq), far(&hex));
+    println!("far directions: square {a:?}, hexagonal {b:?}");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 10.0, "far directions {a:?} vs {b:?}");
+    }
+    for v in [&sq, &hex] {
+        assert_eq!(v["first_failure"]["mode"], "Tensile");
     }
 }

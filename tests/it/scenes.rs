@@ -151,6 +151,7 @@ fn single_flaw_scene_equals_the_library_set_up_and_writes_valid_paraview_files()
             "sigma_3",
             "failure_mode",
             "failure_time",
+            "damage",
         ] {
             assert!(frame.array(name).is_some(), "{name} missing in {file}");
         }
@@ -167,6 +168,16 @@ fn single_flaw_scene_equals_the_library_set_up_and_writes_valid_paraview_files()
         end.tensile,
         "tensile count in the last frame"
     );
+    // The scene's crack band: damage 1 exactly where a particle has failed in tension.
+    let Some(Array::F64 { values: d, .. }) = last.array("damage") else {
+        panic!("damage is Float64")
+    };
+    for (m, d) in values.iter().zip(d) {
+        assert!((0.0..=1.0).contains(d));
+        if *m == 1 {
+            assert_eq!(*d, 1.0);
+        }
+    }
 }
 
 #[test]

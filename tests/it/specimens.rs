@@ -105,10 +105,13 @@ fn brazilian_disc_splits_along_the_loaded_diameter() {
         test.expected_peak_load() / 1e3
     );
     assert_eq!(ff.mode, FailureMode::Tensile);
+    // With the crack band the centre softens first and the first particle to open fully lies
+    // on the loaded diameter near the centre (0.11 D at 1.25 mm; without the band 0.09 D).
     assert!(
-        dist < 0.1 * d,
-        "first failure {:.3} D from the centre",
-        dist / d
+        dist < 0.15 * d && ff.position[0].abs() < 2.0 * test.dx,
+        "first failure {:.3} D from the centre at {:?}",
+        dist / d,
+        ff.position
     );
     assert!(
         angle.abs() < 10.0,

@@ -1,0 +1,211 @@
+//! Damage evolution after tensile failure: the crack band (Bažant & Oh 1983), which gives the
+//! crack a fracture energy G_f instead of failing a particle in one step (issue 16).
+//!
+//! Without it (the default) a particle whose criterion reports tension fails at once: its
+//! tension and shear are gone in one step, and the energy a crack dissipates per unit length is
+//! the elastic energy of the particles it passes, `½ σ_t²/E · Δx` — it falls with Δx.
+//!
+//! With a [`CrackBand`], a particle that the criterion reports in **tension** starts to soften
+//! instead. Its *effective* stress σ̃ (the stress the Jaumann–Hooke update integrates, which the
+//! criterion sees) keeps growing with its strain; what it carries into the pair sums is the
+//! damaged stress
+//!
+//! ```text
+//! p → (1 − D) p   where p < 0 (tension),   p unchanged where p ≥ 0 (compression)
+//! S → (1 − D) S
+//! ```
+//!
+//! (p compression-positive, Pa; at D = 1 this is [`StressDegradation`](crate::coupling::StressDegradation)'s
+//! failed state, and the particle is then flagged [`FailureMode::Tensile`](crate::failure::FailureMode::Tensile)).
+//! The damage follows the largest effective major principal stress σ̃_m seen since the onset
+//! stress σ_0 (the major principal stress when the criterion first reported tension), as an
+//! equivalent strain κ = σ̃_m / E with onset κ_0 = σ_0 / E, under **linear softening** of the
+//! carried major stress from σ_0 at κ_0 to zero at the fracture strain
+//!
+//! ```text
+//! ε_f = 2 G_f / (σ_0 h_b),      σ(κ) = σ_0 (ε_f − κ)/(ε_f − κ_0),
+//! D(κ) = 1 − σ(κ)/(E κ) = (ε_f/κ)(κ − κ_0)/(ε_f − κ_0)      (κ_0 < κ < ε_f)
+//! ```
+//!
+//! so a band of width h_b dissipates G_f \[J/m²\] per unit crack area once it is fully open
+//! (Bažant & Oh 1983, Eq. 9; the energy density under the curve is ½ σ_0 ε_f). The band width
+//! is a multiple of the particle spacing, h_b = `band_width_over_dx` · Δx. The softening is
+//! stable at the particle scale only if ε_f > κ_0, i.e. `h_b < 2 E G_f / σ_0²` (no snap-back;
+//! [`CrackBand::check_no_snap_back`]). Damage never heals; it is not driven by compression
+//! (shear failures stay instantaneous).
+
+use crate::error::{Error, Result, positive};
+use serde::{Deserialize, Serialize};
+
+/// Linear-softening crack band with fracture energy G_f. See the [module docs](self).
+///
+/// ```
+/// use iksph::damage::CrackBand;
+/// // G_f = 10 J/m², E = 17 GPa, a band one particle wide at Δx = 1 mm:
+/// let band = CrackBand::new(10.0, 17e9, 1.0).unwrap();
+/// let (s0, h) = (2e6, 1e-3);
+/// let e_f = band.fracture_strain(s0, h);
+/// assert!((e_f - 0.01).abs() < 1e-15); // 2 G_f / (σ_0 h_b)
+/// assert_eq!(band.damage(s0, s0, h), 0.0); // at the onset
+/// assert_eq!(band.damage(s0, 17e9 * e_f, h), 1.0); // fully open
+/// // The energy density dissipated when fully open is G_f / h_b:
+/// assert!((band.dissipated(s0, 17e9 * e_f, h) - 10.0 / 1e-3).abs() < 1e-9);
+/// ```
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CrackBand {
+    fracture_energy: f64,
+    youngs_modulus: f64,
+    band_width_over_dx: f64,
+}
+
+/// What a softening particle remembers (checkpointed): the onset stress σ_0 and the largest
+/// effective major principal stress σ̃_m since \[Pa\]; σ_0 = 0 before the onset.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Softening {
+    /// Major principal stress when the criterion first reported tension \[Pa\] (0: not yet).
+    pub onset: f64,
+    /// Largest effective major principal stress since the onset \[Pa\].
+    pub peak: f64,
+}
+
+impl CrackBand {
+    /// The band width the scenes use unless told otherwise, h_b = 2 Δx: a notched bar pulled
+    /// apart (`tests/it/damage.rs`) fails two particle columns across its ligament at Δx = 1,
+    /// 0.5 and 0.25 mm, and with h_b = 2 Δx dissipates 1.16–1.19 G_f per unit ligament at all
+    /// three (with h_b = Δx, 2.34–2.43 G_f).
+    pub const DEFAULT_BAND_WIDTH_OVER_DX: f64 = 2.0;
+    /// A crack band of fracture energy `fracture_energy` G_f \[J/m²\] in a material of Young's
+    /// modulus `youngs_modulus` E \[Pa\], `band_width_over_dx` particle spacings wide (Bažant &
+    /// Oh's band is one element; in SPH the band that fails is two particles wide, see
+    /// [`CrackBand::DEFAULT_BAND_WIDTH_OVER_DX`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field when a value is not finite and positive.
+    pub fn new(fracture_energy: f64, youngs_modulus: f64, band_width_over_dx: f64) -> Result<Self> {
+        Ok(Self {
+            fracture_energy: positive("fracture_energy", fracture_energy)?,
+            youngs_modulus: positive("youngs_modulus", youngs_modulus)?,
+            band_width_over_dx: positive("band_width_over_dx", band_width_over_dx)?,
+        })
+    }
+    /// G_f \[J/m²\].
+    pub fn fracture_energy(&self) -> f64 {
+        self.fracture_energy
+    }
+    /// E \[Pa\].
+    pub fn youngs_modulus(&self) -> f64 {
+        self.youngs_modulus
+    }
+    /// h_b / Δx.
+    pub fn band_width_over_dx(&self) -> f64 {
+        self.band_width_over_dx
+    }
+    /// Band width h_b \[m\] at spacing `dx` \[m\].
+    #[inline]
+    pub fn band_width(&self, dx: f64) -> f64 {
+        self.band_width_over_dx * dx
+    }
+    /// Fracture strain ε_f = 2 G_f / (σ_0 h_b) for onset stress `onset` \[Pa\] at spacing `dx`.
+    #[inline]
+    pub fn fracture_strain(&self, onset: f64, dx: f64) -> f64 {
+        2.0 * self.fracture_energy / (onset * self.band_width(dx))
+    }
+    /// Damage D ∈ \[0, 1\] of a particle with onset stress `onset` and largest effective major
+    /// stress `peak` since \[Pa\], at spacing `dx`. 1 when ε_f ≤ κ_0 (a band too wide to soften:
+    /// the particle fails at once, as without a crack band).
+    #[inline]
+    pub fn damage(&self, onset: f64, peak: f64, dx: f64) -> f64 {
+        let e = self.youngs_modulus;
+        let (k0, k) = (onset / e, peak.max(onset) / e);
+        let ef = self.fracture_strain(onset, dx);
+        if ef <= k0 || k >= ef {
+            1.0
+        } else {
+            ((ef / k) * (k - k0) / (ef - k0)).clamp(0.0, 1.0)
+        }
+    }
+    /// Energy dissipated per unit volume \[J/m³\] by a particle at (onset, peak): the area between
+    /// the softening curve and the secant unloading line, `½ σ_0 κ − ½ σ(κ) κ_0`, which is
+    /// `½ σ_0 ε_f = G_f / h_b` once fully open.
+    pub fn dissipated(&self, onset: f64, peak: f64, dx: f64) -> f64 {
+        if onset <= 0.0 {
+            return 0.0;
+        }
+        let e = self.youngs_modulus;
+        let (k0, k) = (onset / e, peak.max(onset) / e);
+        let ef = self.fracture_strain(onset, dx).max(k0);
+        let k = k.min(ef);
+        let s = if ef > k0 {
+            onset * (ef - k) / (ef - k0)
+        } else {
+            0.0
+        };
+        0.5 * onset * k - 0.5 * s * k0
+    }
+    /// Refuse a band that would snap back at the onset stress `tensile_strength` \[Pa\] and
+    /// spacing `dx` \[m\]: ε_f must exceed σ_t / E, i.e. `h_b < 2 E G_f / σ_t²`.
+    ///
+    /// # Errors
+    /// [`Error::CrackBandSnapBack`], with the smallest G_f that would do.
+    pub fn check_no_snap_back(&self, tensile_strength: f64, dx: f64) -> Result<()> {
+        let hb = self.band_width(dx);
+        let min = 0.5 * tensile_strength * tensile_strength * hb / self.youngs_modulus;
+        if self.fracture_energy <= min {
+            return Err(Error::CrackBandSnapBack {
+                fracture_energy: self.fracture_energy,
+                minimum: min,
+                band_width: hb,
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn the_carried_stress_softens_linearly_and_dissipates_g_f() {
+        let b = CrackBand::new(20.0, 10e9, 1.5).unwrap();
+        let (s0, dx) = (3e6, 2e-3);
+        let ef = b.fracture_strain(s0, dx);
+        let e = b.youngs_modulus();
+        // (1 − D) E κ falls linearly from σ_0 to 0 between κ_0 and ε_f.
+        for f in [0.0, 0.25, 0.5, 0.75] {
+            let k = s0 / e + f * (ef - s0 / e);
+            let carried = (1.0 - b.damage(s0, e * k, dx)) * e * k;
+            assert_relative_eq!(carried, s0 * (1.0 - f), max_relative = 1e-9);
+        }
+        // The dissipated density grows monotonically to G_f / h_b.
+        let mut last = 0.0;
+        for f in 0..=20 {
+            let k = s0 / e + f as f64 / 20.0 * (ef - s0 / e);
+            let g = b.dissipated(s0, e * k, dx);
+            assert!(g >= last);
+            last = g;
+        }
+        assert_relative_eq!(last, 20.0 / (1.5 * dx), max_relative = 1e-12);
+        assert_eq!(b.dissipated(0.0, 5e6, dx), 0.0);
+    }
+
+    #[test]
+    fn snap_back_is_refused_with_the_least_fracture_energy() {
+        let b = CrackBand::new(0.1, 17e9, 1.0).unwrap();
+        let e = b.check_no_snap_back(2e6, 1e-3).unwrap_err().to_string();
+        assert!(
+            e.contains("fracture_energy") && e.contains("snap back"),
+            "{e}"
+        );
+        assert!(
+            CrackBand::new(10.0, 17e9, 1.0)
+                .unwrap()
+                .check_no_snap_back(2e6, 1e-3)
+                .is_ok()
+        );
+        // A band too wide to soften fails at once.
+        assert_eq!(b.damage(2e6, 2e6, 1.0), 1.0);
+        assert!(CrackBand::new(-1.0, 17e9, 1.0).is_err());
+    }
+}

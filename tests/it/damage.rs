@@ -1,0 +1,209 @@
+//! The crack band (issue 16, `iksph::damage`): a notched bar pulled apart dissipates the
+//! fracture energy G_f per unit ligament at every resolution, softens instead of failing at
+//! once, and its softening state is deterministic and restorable.
+
+use iksph::prelude::*;
+
+const L: f64 = 0.04;
+const W: f64 = 0.01;
+const NOTCH: f64 = 0.002;
+
+/// What the pulled bar did: dissipated energy per unit ligament \[J/m²\], the mean σ_xx across
+/// the ligament at the end \[Pa\], failed and softening particles, the state digest.
+struct Pulled {
+    energy_per_ligament: f64,
+    sigma_mid: f64,
+    failed: usize,
+    softening: usize,
+    digest: u64,
+}
+
+/// A 40 × 10 mm bar of the paper's rock (σ_t 2 MPa) with a 2 mm edge notch (a cut) at mid-length,
+/// its 4 mm end grips pulled apart at 2 × 0.05 m/s until the opening is 40 µm.
+fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> Pulled {
+    let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(L, W), dx).unwrap();
+    let notch = Fissure::new(Vector::new(0.5 * L, -0.001), Vector::new(0.5 * L, NOTCH)).unwrap();
+    s.seed_fissures(&[notch], &Pdsm::new(dx).with_action(PdsmAction::Cut))
+        .unwrap();
+    let rock = iksph::paper::paper_rock();
+    let v = 0.05;
+    let pull = PrescribedVelocity::new(move |_t, x: Vector| {
+        if x.x < 0.004 {
+            Some(Vector::new(-v, 0.0))
+        } else if x.x > L - 0.004 {
+            Some(Vector::new(v, 0.0))
+        } else {
+            None
+        }
+    });
+    let b = Simulation::builder(s)
+        .material(Material::elastic(rock).with_failure(iksph::paper::paper_strength()))
+        .effects((pull, ArtificialViscosity::new(0.3, 0.3).unwrap()));
+    let b = match band {
+        Some(band) => b.crack_band(band),
+        None => b,
+    };
+    let mut sim = b.build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| sim.run_until(20e-6 / v).unwrap());
+    let n = sim.len();
+    let mid: Vec<usize> = (0..n)
+        .filter(|&i| (sim.initial_positions()[i].x - 0.5 * L).abs() < 2.0 * dx)
+        .collect();
+    let sigma_mid = mid.iter().map(|&i| sim.stress(i).xx).sum::<f64>() / mid.len() as f64;
+    let modes = sim.failure_modes().unwrap();
+    Pulled {
+        energy_per_ligament: sim.fracture_dissipation() / (W - NOTCH),
+        sigma_mid,
+        failed: modes.iter().filter(|m| m.is_failed()).count(),
+        softening: sim
+            .damage()
+            .map_or(0, |d| d.iter().filter(|&&d| d > 0.0 && d < 1.0).count()),
+        digest: sim.state_digest(),
+    }
+}
+
+fn band(g_f: f64) -> CrackBand {
+    CrackBand::new(g_f, iksph::paper::paper_rock().youngs_modulus(), 2.0).unwrap()
+}
+
+/// Mesh objectivity of the dissipated energy: at Δx = 1, 0.5 and 0.25 mm the separated bar has
+/// dissipated G_f per unit ligament within 20 % (with the default band of 2 Δx), the three
+/// within 5 % of each other; and four times G_f dissipates four times the energy.
+#[test]
+fn the_crack_band_dissipates_g_f_per_ligament_at_every_resolution() {
+    let g_f = 5.0;
+    let runs: Vec<Pulled> = [1e-3, 0.5e-3, 0.25e-3]
+        .into_iter()
+        .map(|dx| pulled_bar(dx, Some(band(g_f)), 2))
+        .collect();
+    for (r, dx) in runs.iter().zip([1e-3, 0.5e-3, 0.25e-3]) {
+        assert!(
+            r.sigma_mid.abs() < 0.02 * 2e6,
+            "Δx {dx}: the bar has separated, σ_mid = {:e}",
+            r.sigma_mid
+        );
+        assert!(
+            (r.energy_per_ligament / g_f - 1.0).abs() < 0.2,
+            "Δx {dx}: {} J/m² against G_f = {g_f}",
+            r.energy_per_ligament
+        );
+        assert!(
+            r.failed > 0 && r.softening > 0,
+            "Δx {dx}: it softened and failed"
+        );
+    }
+    let e: Vec<f64> = runs.iter().map(|r| r.energy_per_ligament).collect();
+    let (lo, hi) = e
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(hi / lo - 1.0 < 0.05, "energies per ligament {e:?}");
+    let four = pulled_bar(1e-3, Some(band(4.0 * g_f)), 2);
+    let ratio = four.energy_per_ligament / runs[0].energy_per_ligament;
+    assert!(
+        (ratio / 4.0 - 1.0).abs() < 0.1,
+        "4 G_f dissipates {ratio} ×"
+    );
+}
+
+/// Without a crack band failure is instantaneous: nothing softens, nothing is dissipated by
+/// the band, and the bar still separates.
+#[test]
+fn without_a_band_failure_is_instantaneous() {
+    let r = pulled_bar(1e-3, None, 2);
+    assert_eq!(r.energy_per_ligament, 0.0);
+    assert_eq!(r.softening, 0);
+    assert!(r.failed > 0 && r.sigma_mid.abs() < 0.02 * 2e6);
+}
+
+/// The softening pass gives the same bits on one and on two threads (the bar at 0.5 mm holds
+/// 1 600 particles, enough to split the passes).
+#[test]
+fn the_crack_band_is_thread_count_independent() {
+    let a = pulled_bar(0.5e-3, Some(band(5.0)), 1);
+    let b = pulled_bar(0.5e-3, Some(band(5.0)), 2);
+    assert!(a.softening > 0);
+    assert_eq!(a.digest, b.digest);
+}
+
+fn single_flaw_failure(extra: &str) -> Result<iksph::scene::Scene, iksph::scene::SceneError> {
+    let mut s = iksph::scene::Scene::example("single_flaw").unwrap();
+    s.specimen.dx_m = 0.0025;
+    s.failure.fracture_energy_j_m2 = None;
+    s.failure.band_width_dx = None;
+    let text = s.to_toml().replace(
+        "coupling = \"stress_degradation\"\n",
+        &format!("coupling = \"stress_degradation\"\n{extra}"),
+    );
+    iksph::scene::Scene::parse(&text, "band.toml")
+}
+
+/// `[failure] fracture_energy_j_m2` builds a crack band of 2 Δx unless `band_width_dx` says
+/// otherwise; bad values, a band that would snap back and a width without an energy are refused
+/// at their field.
+#[test]
+fn scene_fracture_energy_builds_a_crack_band() {
+    let b = single_flaw_failure("fracture_energy_j_m2 = 5.0\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    let band = b.crack_band.unwrap();
+    assert_eq!(band.fracture_energy(), 5.0);
+    assert_eq!(band.band_width_over_dx(), 2.0);
+    assert_eq!(band.youngs_modulus(), 17e9);
+    let b = single_flaw_failure("fracture_energy_j_m2 = 5.0\nband_width_dx = 1.5\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(b.crack_band.unwrap().band_width_over_dx(), 1.5);
+    assert!(
+        single_flaw_failure("")
+            .unwrap()
+            .build()
+            .unwrap()
+            .crack_band
+            .is_none()
+    );
+    // The paper's specimens carry the paper's band (iksph::paper::paper_crack_band); the slope none.
+    let paper = iksph::scene::Scene::example("single_flaw").unwrap();
+    assert_eq!(paper.failure.fracture_energy_j_m2, Some(5.0));
+    assert_eq!(paper.failure.band_width_dx, Some(2.0));
+    let slope = iksph::scene::Scene::example("jointed_slope").unwrap();
+    assert_eq!(slope.failure.fracture_energy_j_m2, None);
+    for (extra, field, words) in [
+        (
+            "fracture_energy_j_m2 = -1.0\n",
+            "failure.fracture_energy_j_m2",
+            "positive",
+        ),
+        // σ_t² h_b / (2E) = 4e12 · 5e-3 / 3.4e10 = 0.59 J/m² at Δx 2.5 mm.
+        (
+            "fracture_energy_j_m2 = 0.5\n",
+            "failure.fracture_energy_j_m2",
+            "snap back",
+        ),
+        (
+            "band_width_dx = 2.0\n",
+            "failure.band_width_dx",
+            "fracture_energy_j_m2",
+        ),
+        (
+            "fracture_energy_j_m2 = 5.0\nband_width_dx = 0.0\n",
+            "failure.band_width_dx",
+            "positive",
+        ),
+    ] {
+        let e = single_flaw_failure(extra).unwrap_err();
+        assert_eq!(e.field, field, "{extra}: {e}");
+        assert!(e.to_string().contains(words), "{extra}: {e}");
+    }
+    let elastic = iksph::scene::Scene::example("elastic_compression")
+        .unwrap()
+        .to_toml()
+        .replace("[failure]\n", "[failure]\nfracture_energy_j_m2 = 5.0\n");
+    let e = iksph::scene::Scene::parse(&elastic, "band.toml").unwrap_err();
+    assert_eq!(e.field, "failure.fracture_energy_j_m2", "{e}");
+}
