@@ -65,6 +65,8 @@ pub struct Specimen {
     pub(crate) mode: Vec<FailureMode>,
     /// Zero-thickness fissures whose crossing bonds are cut (PDSM `Cut`).
     pub(crate) cuts: Vec<Fissure>,
+    /// Particle areas \[m²\] (volumes per unit thickness); empty: every particle dx².
+    pub(crate) area: Vec<f64>,
     pub(crate) dx: f64,
 }
 
@@ -83,9 +85,10 @@ pub enum Packing {
     /// \[−f Δx, f Δx\]² (f = `fraction` ≤ 0.5), from the SplitMix64 stream of `seed`; membership
     /// is decided by the unmoved node, so the count and the total area are the square
     /// lattice's. The outermost rows and columns of the box move only along their face, so a
-    /// face on the box stays a lattice row (the mirror-wall platens need one). Each particle
-    /// keeps the area dx² (the mean of the Voronoi cells; per-particle Voronoi areas are not
-    /// computed).
+    /// face on the box stays a lattice row (the mirror-wall platens need one). Each particle's
+    /// area (and so its mass) is its Voronoi cell among the jittered nodes of the box, clipped to
+    /// the box ([`Specimen::areas`]); the cells tile the box, so the total is the square
+    /// lattice's.
     Jittered {
         /// Largest offset along each axis, as a fraction of Δx.
         fraction: f64,
@@ -112,6 +115,7 @@ impl Specimen {
             material: vec![0; n],
             mode: vec![FailureMode::Intact; n],
             cuts: Vec::new(),
+            area: Vec::new(),
             dx,
         })
     }
@@ -294,6 +298,8 @@ impl Specimen {
                 )?;
                 let mut rng = crate::math::SplitMix(seed);
                 let (nx, ny) = lattice("fill", size.x / dx, size.y / dx)?;
+                let mut grid = Vec::with_capacity(nx * ny);
+                let mut kept = Vec::new();
                 for j in 0..ny {
                     for i in 0..nx {
                         let mut off = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5)
@@ -309,11 +315,23 @@ impl Specimen {
                         let node = lo + Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
                         // The node decides membership, so the particle count and area are the
                         // square lattice's; the offset then moves the particle.
+                        grid.push(node + off);
                         if inside(node) {
                             pos.push(node + off);
+                            kept.push((i, j));
                         }
                     }
                 }
+                // Each particle's area is its Voronoi cell among every jittered node of the
+                // box (kept or not, so a particle on the region's edge gets a full cell as on
+                // the square lattice), clipped to the box.
+                let area = kept
+                    .iter()
+                    .map(|&(i, j)| voronoi_area(&grid, (nx, ny), (i, j), (lo, hi), dx))
+                    .collect();
+                let mut s = Self::from_positions(pos, dx)?;
+                s.area = area;
+                return Ok(s);
             }
         }
         Self::from_positions(pos, dx)
@@ -327,6 +345,11 @@ impl Specimen {
                 value: other.dx,
                 reason: "merged specimens must share the particle spacing",
             });
+        }
+        if !(self.area.is_empty() && other.area.is_empty()) {
+            let mut a = self.areas();
+            a.extend(other.areas());
+            self.area = a;
         }
         self.position.extend(other.position);
         self.velocity.extend(other.velocity);
@@ -354,6 +377,9 @@ impl Specimen {
                 self.stress.swap(k, i);
                 self.material.swap(k, i);
                 self.mode.swap(k, i);
+                if !self.area.is_empty() {
+                    self.area.swap(k, i);
+                }
                 k += 1;
             }
         }
@@ -362,6 +388,9 @@ impl Specimen {
         self.stress.truncate(k);
         self.material.truncate(k);
         self.mode.truncate(k);
+        if !self.area.is_empty() {
+            self.area.truncate(k);
+        }
         before - k
     }
 
@@ -403,6 +432,19 @@ impl Specimen {
         gather(&mut self.stress, order);
         gather(&mut self.material, order);
         gather(&mut self.mode, order);
+        if !self.area.is_empty() {
+            gather(&mut self.area, order);
+        }
+    }
+
+    /// Each particle's area \[m²\] (its volume per unit thickness; mass = ρ0 × area): dx² for
+    /// every fill but the jittered one, whose particles get their Voronoi cells.
+    pub fn areas(&self) -> Vec<f64> {
+        if self.area.is_empty() {
+            vec![self.dx * self.dx; self.len()]
+        } else {
+            self.area.clone()
+        }
     }
 
     /// Put the particles in Morton (Z-order) of their lattice cells (size Δx), so particles
@@ -506,6 +548,57 @@ impl Specimen {
             hi + Vector::splat(0.5 * self.dx),
         )
     }
+}
+
+/// Area of the Voronoi cell of node (i, j) of the `n.0 × n.1` row-major `grid` of points,
+/// clipped to the box `(lo, hi)`: the box ∩ a 5Δx square around the point, cut by the
+/// bisector half-plane of every node within two rows and columns (enough for offsets up to
+/// Δx/2), then the shoelace formula.
+fn voronoi_area(
+    grid: &[Vector],
+    n: (usize, usize),
+    (i, j): (usize, usize),
+    (lo, hi): (Vector, Vector),
+    dx: f64,
+) -> f64 {
+    let p = grid[j * n.0 + i];
+    let r = 2.5 * dx;
+    let (a, b) = (p - Vector::splat(r), p + Vector::splat(r));
+    let (a, b) = (a.max(lo), b.min(hi));
+    let mut poly = vec![a, Vector::new(b.x, a.y), b, Vector::new(a.x, b.y)];
+    let range = |c: usize, len: usize| c.saturating_sub(2)..(c + 3).min(len);
+    for jj in range(j, n.1) {
+        for ii in range(i, n.0) {
+            if (ii, jj) == (i, j) {
+                continue;
+            }
+            let q = grid[jj * n.0 + ii];
+            let (m, d) = ((p + q) * 0.5, q - p);
+            poly = clip_half_plane(&poly, |x| (x - m).dot(d));
+        }
+    }
+    let mut twice = 0.0;
+    for k in 0..poly.len() {
+        let (u, v) = (poly[k], poly[(k + 1) % poly.len()]);
+        twice += u.x * v.y - v.x * u.y;
+    }
+    0.5 * twice.abs()
+}
+
+/// The part of the convex polygon `poly` where `f(x) ≤ 0` (Sutherland–Hodgman, one edge).
+fn clip_half_plane(poly: &[Vector], f: impl Fn(Vector) -> f64) -> Vec<Vector> {
+    let mut out = Vec::with_capacity(poly.len() + 1);
+    for k in 0..poly.len() {
+        let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+        let (fa, fb) = (f(a), f(b));
+        if fa <= 0.0 {
+            out.push(a);
+        }
+        if (fa <= 0.0) != (fb <= 0.0) {
+            out.push(a + (b - a) * (fa / (fa - fb)));
+        }
+    }
+    out
 }
 
 /// Interleave the bits of `x` (even bits) and `y` (odd bits): the Morton (Z-order) key.

@@ -272,7 +272,7 @@ where
             (density, stress),
             fracture,
             walls.len(),
-            dx,
+            (dx, &sp.area),
         );
         let clump = match o.clump {
             Some(f) => Some(
@@ -392,7 +392,7 @@ fn arrays<F: FailureCriterion, X: Effect>(
     (density, stress): (Vec<f64>, Vec<Stress>),
     fracture: bool,
     walls: usize,
-    dx: f64,
+    (dx, area): (f64, &[f64]),
 ) -> (State, Fracture<F::History>, Derived<X::Scratch>, Rates) {
     let n = position.len();
     let st = State {
@@ -420,7 +420,12 @@ fn arrays<F: FailureCriterion, X: Effect>(
         damage: Vec::new(),
     };
     let de = Derived {
-        mass: st.density.iter().map(|&r| r * dx * dx).collect(),
+        // m = ρ0 × area (dx² unless the specimen carries areas, e.g. Voronoi cells).
+        mass: if area.is_empty() {
+            st.density.iter().map(|&r| r * dx * dx).collect()
+        } else {
+            st.density.iter().zip(area).map(|(&r, a)| r * a).collect()
+        },
         material,
         initial_position: position,
         pressure: vec![0.0; n],

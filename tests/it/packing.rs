@@ -53,6 +53,44 @@ fn packings_have_the_same_area_per_particle() {
     assert_eq!(jit.len(), 5000);
 }
 
+/// A jittered particle's area is its Voronoi cell, clipped to the box: the cells tile the box
+/// (the total is its area to round-off), they vary with the jitter, and the lattice fills keep
+/// dx² each. The masses the simulation gives the particles are ρ0 × area.
+#[test]
+fn jittered_areas_are_voronoi_cells_that_tile_the_box() {
+    let dx2 = 1e-6;
+    for fraction in [0.05, 0.2, 0.5] {
+        let jit = box_fill(Packing::Jittered { fraction, seed: 3 });
+        let a = jit.areas();
+        let total: f64 = a.iter().sum();
+        assert!(
+            (total / 0.005 - 1.0).abs() < 1e-12,
+            "f {fraction}: total {total}"
+        );
+        let (lo, hi) = a
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(x, y), &v| (x.min(v), y.max(v)));
+        // An offset of f Δx moves a bisector by at most f Δx: cells within (1 ± 2f)² dx².
+        assert!(lo < dx2 * (1.0 - 0.5 * fraction) && hi > dx2 * (1.0 + 0.5 * fraction));
+        assert!(lo > 0.0 && hi <= dx2 * (1.0 + 2.0 * fraction).powi(2) + 1e-18);
+    }
+    for packing in [Packing::Square, Packing::Hexagonal] {
+        assert!(box_fill(packing).areas().iter().all(|&a| a == dx2));
+    }
+    let jit = box_fill(Packing::Jittered {
+        fraction: 0.2,
+        seed: 3,
+    });
+    let areas = jit.areas();
+    let sim = iksph::Simulation::builder(jit)
+        .material(iksph::Material::elastic(iksph::paper::paper_rock()))
+        .build()
+        .unwrap();
+    for (m, a) in sim.masses().iter().zip(&areas) {
+        assert_eq!(*m, 2600.0 * a);
+    }
+}
+
 /// The jitter is seeded (the same seed gives the same bits, another seed others) and bounded by
 /// its fraction of Δx.
 #[test]

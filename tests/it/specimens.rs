@@ -68,7 +68,13 @@ fn cracks_of(sim: &dyn iksph::SimulationView, fissures: &[Fissure], rec: &Record
 fn brazilian_disc_splits_along_the_loaded_diameter() {
     let test = Brazilian::new(1.25e-3);
     let mut sim = test.build().unwrap();
-    let rec = test.run(&mut sim, &opts(), &mut |_| {}).unwrap();
+    // Run until the load has fallen to half the peak (issue 16: no crack at the free sides
+    // before then).
+    let until_half = LoadingOptions {
+        stop_below: 0.5,
+        ..opts()
+    };
+    let rec = test.run(&mut sim, &until_half, &mut |_| {}).unwrap();
     // The analytics find the main crack (the longest) along the loaded diameter, through the
     // centre.
     let report = cracks_of(&sim, &[], &rec);
@@ -117,6 +123,9 @@ fn brazilian_disc_splits_along_the_loaded_diameter() {
         angle.abs() < 10.0,
         "crack at {angle}° from the loaded diameter"
     );
+    // Nothing has failed at the free sides (the rim away from the platens, |x| > 0.3 D).
+    let side = pts.iter().filter(|p| p.x.abs() > 0.3 * d).count();
+    assert_eq!(side, 0, "{side} failed particles at the free sides");
     assert!(
         (peak / test.expected_peak_load() - 1.0).abs() < 0.15,
         "peak {peak:e}"
