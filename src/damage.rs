@@ -56,16 +56,23 @@ pub struct CrackBand {
     fracture_energy: f64,
     youngs_modulus: f64,
     band_width_over_dx: f64,
+    /// Mode-II energy G_II \[J/m²\] and shear modulus G \[Pa\] when shear softens too.
+    #[serde(default)]
+    shear: Option<(f64, f64)>,
 }
 
 /// What a softening particle remembers (checkpointed): the onset stress σ_0 and the largest
 /// effective major principal stress σ̃_m since \[Pa\]; σ_0 = 0 before the onset.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Softening {
-    /// Major principal stress when the criterion first reported tension \[Pa\] (0: not yet).
+    /// Major principal stress (shear: in-plane maximum shear stress) when the criterion first
+    /// reported failure \[Pa\] (0: not yet).
     pub onset: f64,
-    /// Largest effective major principal stress since the onset \[Pa\].
+    /// Largest effective major principal (shear: maximum shear) stress since the onset \[Pa\].
     pub peak: f64,
+    /// Softening in shear ([`CrackBand::with_shear`]) rather than in tension.
+    #[serde(default)]
+    pub shear: bool,
 }
 
 impl CrackBand {
@@ -86,7 +93,44 @@ impl CrackBand {
             fracture_energy: positive("fracture_energy", fracture_energy)?,
             youngs_modulus: positive("youngs_modulus", youngs_modulus)?,
             band_width_over_dx: positive("band_width_over_dx", band_width_over_dx)?,
+            shear: None,
         })
+    }
+    /// Shear failure softens too (a mode-II band): a particle the criterion reports in shear
+    /// records its in-plane maximum shear stress τ_0 = (σ_1 − σ_2)/2 and its carried stress
+    /// softens linearly in κ = τ̃_m / G to zero at γ_f = 2 G_II / (τ_0 h_b), the same law as in
+    /// tension with (E, G_f, σ) replaced by (G, G_II, τ). Without it shear failure is
+    /// instantaneous.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field when a value is not finite and positive.
+    pub fn with_shear(mut self, shear_fracture_energy: f64, shear_modulus: f64) -> Result<Self> {
+        self.shear = Some((
+            positive("shear_fracture_energy", shear_fracture_energy)?,
+            positive("shear_modulus", shear_modulus)?,
+        ));
+        Ok(self)
+    }
+    /// G_II \[J/m²\] when shear softens.
+    pub fn shear_fracture_energy(&self) -> Option<f64> {
+        self.shear.map(|s| s.0)
+    }
+    /// Damage of a softening record (tension or shear) at spacing `dx`.
+    #[inline]
+    pub fn damage_of(&self, s: &Softening, dx: f64) -> f64 {
+        match (s.shear, self.shear) {
+            (true, Some((g, m))) => linear_damage(g, m, s.onset, s.peak, self.band_width(dx)),
+            (true, None) => 1.0,
+            (false, _) => self.damage(s.onset, s.peak, dx),
+        }
+    }
+    /// Dissipated energy density \[J/m³\] of a softening record (tension or shear).
+    pub fn dissipated_of(&self, s: &Softening, dx: f64) -> f64 {
+        match (s.shear, self.shear) {
+            (true, Some((g, m))) => linear_dissipated(g, m, s.onset, s.peak, self.band_width(dx)),
+            (true, None) => 0.0,
+            (false, _) => self.dissipated(s.onset, s.peak, dx),
+        }
     }
     /// G_f \[J/m²\].
     pub fn fracture_energy(&self) -> f64 {
@@ -115,32 +159,25 @@ impl CrackBand {
     /// the particle fails at once, as without a crack band).
     #[inline]
     pub fn damage(&self, onset: f64, peak: f64, dx: f64) -> f64 {
-        let e = self.youngs_modulus;
-        let (k0, k) = (onset / e, peak.max(onset) / e);
-        let ef = self.fracture_strain(onset, dx);
-        if ef <= k0 || k >= ef {
-            1.0
-        } else {
-            ((ef / k) * (k - k0) / (ef - k0)).clamp(0.0, 1.0)
-        }
+        linear_damage(
+            self.fracture_energy,
+            self.youngs_modulus,
+            onset,
+            peak,
+            self.band_width(dx),
+        )
     }
     /// Energy dissipated per unit volume \[J/m³\] by a particle at (onset, peak): the area between
     /// the softening curve and the secant unloading line, `½ σ_0 κ − ½ σ(κ) κ_0`, which is
     /// `½ σ_0 ε_f = G_f / h_b` once fully open.
     pub fn dissipated(&self, onset: f64, peak: f64, dx: f64) -> f64 {
-        if onset <= 0.0 {
-            return 0.0;
-        }
-        let e = self.youngs_modulus;
-        let (k0, k) = (onset / e, peak.max(onset) / e);
-        let ef = self.fracture_strain(onset, dx).max(k0);
-        let k = k.min(ef);
-        let s = if ef > k0 {
-            onset * (ef - k) / (ef - k0)
-        } else {
-            0.0
-        };
-        0.5 * onset * k - 0.5 * s * k0
+        linear_dissipated(
+            self.fracture_energy,
+            self.youngs_modulus,
+            onset,
+            peak,
+            self.band_width(dx),
+        )
     }
     /// Refuse a band that would snap back at the onset stress `tensile_strength` \[Pa\] and
     /// spacing `dx` \[m\]: ε_f must exceed σ_t / E, i.e. `h_b < 2 E G_f / σ_t²`.
@@ -159,6 +196,36 @@ impl CrackBand {
         }
         Ok(())
     }
+}
+
+/// Linear softening of energy `g` \[J/m²\] over a band `hb` \[m\] for a measure of modulus
+/// `modulus` \[Pa\]: D(κ) = (ε_f/κ)(κ − κ_0)/(ε_f − κ_0), κ = peak/modulus, κ_0 = onset/modulus,
+/// ε_f = 2g/(onset·hb); 1 once κ ≥ ε_f or when ε_f ≤ κ_0 (no softening possible).
+#[inline]
+fn linear_damage(g: f64, modulus: f64, onset: f64, peak: f64, hb: f64) -> f64 {
+    let (k0, k) = (onset / modulus, peak.max(onset) / modulus);
+    let ef = 2.0 * g / (onset * hb);
+    if ef <= k0 || k >= ef {
+        1.0
+    } else {
+        ((ef / k) * (k - k0) / (ef - k0)).clamp(0.0, 1.0)
+    }
+}
+
+/// Energy density \[J/m³\] dissipated under [`linear_damage`]: `½ σ_0 κ − ½ σ(κ) κ_0`.
+fn linear_dissipated(g: f64, modulus: f64, onset: f64, peak: f64, hb: f64) -> f64 {
+    if onset <= 0.0 {
+        return 0.0;
+    }
+    let (k0, k) = (onset / modulus, peak.max(onset) / modulus);
+    let ef = (2.0 * g / (onset * hb)).max(k0);
+    let k = k.min(ef);
+    let s = if ef > k0 {
+        onset * (ef - k) / (ef - k0)
+    } else {
+        0.0
+    };
+    0.5 * onset * k - 0.5 * s * k0
 }
 
 #[cfg(test)]
@@ -188,6 +255,38 @@ mod tests {
         }
         assert_relative_eq!(last, 20.0 / (1.5 * dx), max_relative = 1e-12);
         assert_eq!(b.dissipated(0.0, 5e6, dx), 0.0);
+    }
+
+    #[test]
+    fn shear_softens_with_its_own_energy_and_modulus() {
+        let (g2, gm, dx) = (30.0, 7e9, 1e-3);
+        let b = CrackBand::new(5.0, 17e9, 2.0)
+            .unwrap()
+            .with_shear(g2, gm)
+            .unwrap();
+        let t0 = 4e6;
+        let gf = 2.0 * g2 / (t0 * 2e-3);
+        let s = |peak: f64| Softening {
+            onset: t0,
+            peak,
+            shear: true,
+        };
+        assert_eq!(b.damage_of(&s(t0), dx), 0.0);
+        assert_eq!(b.damage_of(&s(gm * gf), dx), 1.0);
+        // Half-way along γ the carried shear stress is half of τ_0.
+        let k = 0.5 * (t0 / gm + gf);
+        let carried = (1.0 - b.damage_of(&s(gm * k), dx)) * gm * k;
+        assert_relative_eq!(carried, 0.5 * t0, max_relative = 1e-9);
+        assert_relative_eq!(
+            b.dissipated_of(&s(gm * gf), dx),
+            g2 / 2e-3,
+            max_relative = 1e-12
+        );
+        // Without a mode-II energy a shear record is failed at once and dissipates nothing.
+        let plain = CrackBand::new(5.0, 17e9, 2.0).unwrap();
+        assert_eq!(plain.damage_of(&s(t0), dx), 1.0);
+        assert_eq!(plain.dissipated_of(&s(t0), dx), 0.0);
+        assert!(plain.with_shear(-1.0, gm).is_err());
     }
 
     #[test]

@@ -80,6 +80,7 @@ fn field_of(name: &str) -> Option<&'static str> {
         "tensile_strength" => "failure.tensile_strength_pa",
         "fracture_energy" => "failure.fracture_energy_j_m2",
         "band_width_over_dx" => "failure.band_width_dx",
+        "shear_fracture_energy" => "failure.shear_fracture_energy_j_m2",
         "viscosity_alpha" => "effects.viscosity.alpha",
         "viscosity_beta" => "effects.viscosity.beta",
         "artificial_stress_epsilon" => "effects.artificial_stress.epsilon",

@@ -216,6 +216,11 @@ pub struct FailureSpec {
     /// `fracture_energy_j_m2`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band_width_dx: Option<f64>,
+    /// Mode-II fracture energy G_II \[J/m²\]: shear failure softens over the band too
+    /// (`CrackBand::with_shear`; only with `fracture_energy_j_m2`); absent: shear failure is
+    /// instantaneous.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_fracture_energy_j_m2: Option<f64>,
 }
 
 /// What PDSM does to the particles near a fissure.

@@ -246,11 +246,15 @@ fn crack_band(
 ) -> Check<Option<CrackBand>> {
     let f = &scene.failure;
     let Some(g) = f.fracture_energy_j_m2 else {
-        unused(
-            "failure.band_width_dx",
-            &f.band_width_dx,
-            "without failure.fracture_energy_j_m2",
-        )?;
+        for (field, v) in [
+            ("failure.band_width_dx", f.band_width_dx),
+            (
+                "failure.shear_fracture_energy_j_m2",
+                f.shear_fracture_energy_j_m2,
+            ),
+        ] {
+            unused(field, &v, "without failure.fracture_energy_j_m2")?;
+        }
         return Ok(None);
     };
     let field = "failure.fracture_energy_j_m2";
@@ -272,6 +276,15 @@ fn crack_band(
     .map_err(lib(field))?;
     band.check_no_snap_back(strength.tensile_strength(), dx)
         .map_err(lib(field))?;
+    let band = match f.shear_fracture_energy_j_m2 {
+        Some(g2) => band
+            .with_shear(
+                positive("failure.shear_fracture_energy_j_m2", g2)?,
+                rock.shear_modulus(),
+            )
+            .map_err(lib("failure.shear_fracture_energy_j_m2"))?,
+        None => band,
+    };
     Ok(Some(band))
 }
 

@@ -206,9 +206,7 @@ where
             .softening
             .iter()
             .enumerate()
-            .map(|(i, s)| {
-                self.de.mass[i] / self.st.density[i] * cb.dissipated(s.onset, s.peak, self.dx)
-            })
+            .map(|(i, s)| self.de.mass[i] / self.st.density[i] * cb.dissipated_of(s, self.dx))
             .sum()
     }
     /// Mark particle i as failed in `mode` now (e.g. a hand-made pre-existing crack); ignored

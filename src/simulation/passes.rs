@@ -417,18 +417,28 @@ where
             };
             let mut new = mat.failure.check(&input, h);
             if let (Some((sf, d)), Some(cb)) = (band, this.crack_band.as_ref()) {
-                // Tension softens over the band; shear still fails at once.
-                if new == FailureMode::Tensile && sf.onset == 0.0 {
-                    sf.onset = principal.major.max(f64::MIN_POSITIVE);
+                // Tension softens over the band; shear too with a mode-II energy, else it
+                // fails at once. A softening particle that the criterion reports in the other
+                // mode fails at once in that mode.
+                let tau = 0.5 * (principal.major - principal.minor);
+                if sf.onset == 0.0 {
+                    if new == FailureMode::Tensile {
+                        sf.onset = principal.major.max(f64::MIN_POSITIVE);
+                    } else if new == FailureMode::Shear && cb.shear_fracture_energy().is_some() {
+                        sf.onset = tau.max(f64::MIN_POSITIVE);
+                        sf.shear = true;
+                    }
                 }
-                if sf.onset > 0.0 && new != FailureMode::Shear {
-                    sf.peak = sf.peak.max(principal.major).max(sf.onset);
-                    *d = cb.damage(sf.onset, sf.peak, this.dx);
-                    new = if *d >= 1.0 {
-                        FailureMode::Tensile
-                    } else {
-                        FailureMode::Intact
-                    };
+                let (own, other) = if sf.shear {
+                    (FailureMode::Shear, FailureMode::Tensile)
+                } else {
+                    (FailureMode::Tensile, FailureMode::Shear)
+                };
+                if sf.onset > 0.0 && new != other {
+                    let measure = if sf.shear { tau } else { principal.major };
+                    sf.peak = sf.peak.max(measure).max(sf.onset);
+                    *d = cb.damage_of(sf, this.dx);
+                    new = if *d >= 1.0 { own } else { FailureMode::Intact };
                 }
                 if new.is_failed() {
                     *d = 1.0;

@@ -200,6 +200,16 @@ fn scene_fracture_energy_builds_a_crack_band() {
         assert_eq!(e.field, field, "{extra}: {e}");
         assert!(e.to_string().contains(words), "{extra}: {e}");
     }
+    let b = single_flaw_failure("fracture_energy_j_m2 = 5.0\nshear_fracture_energy_j_m2 = 30.0\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(b.crack_band.unwrap().shear_fracture_energy(), Some(30.0));
+    let e = single_flaw_failure("shear_fracture_energy_j_m2 = 30.0\n").unwrap_err();
+    assert_eq!(e.field, "failure.shear_fracture_energy_j_m2", "{e}");
+    let e = single_flaw_failure("fracture_energy_j_m2 = 5.0\nshear_fracture_energy_j_m2 = 0.0\n")
+        .unwrap_err();
+    assert_eq!(e.field, "failure.shear_fracture_energy_j_m2", "{e}");
     let elastic = iksph::scene::Scene::example("elastic_compression")
         .unwrap()
         .to_toml()
