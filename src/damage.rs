@@ -78,8 +78,8 @@ pub struct Softening {
 impl CrackBand {
     /// The band width the scenes use unless told otherwise, h_b = 2 Δx: a notched bar pulled
     /// apart (`tests/it/damage.rs`) fails two particle columns across its ligament at Δx = 1,
-    /// 0.5 and 0.25 mm, and with h_b = 2 Δx dissipates 1.16–1.19 G_f per unit ligament at all
-    /// three (with h_b = Δx, 2.34–2.43 G_f).
+    /// 0.5 and 0.25 mm, and with h_b = 2 Δx dissipates 1.12–1.16 G_f per unit ligament at all
+    /// three (with h_b = Δx, 2.26–2.33 G_f; `examples/crack_band.rs` prints the table).
     pub const DEFAULT_BAND_WIDTH_OVER_DX: f64 = 2.0;
     /// A crack band of fracture energy `fracture_energy` G_f \[J/m²\] in a material of Young's
     /// modulus `youngs_modulus` E \[Pa\], `band_width_over_dx` particle spacings wide (Bažant &

@@ -11,6 +11,7 @@
 //! | [`intact_ucs`] (B.2): the intact specimen to its peak | 2c cos φ/(1 − sin φ) | Δx, platen speed, coupling |
 //! | [`Hole::run`] (issue 15): a circular hole in a uniform far field, elastic | Kirsch (1898): σ_θθ, σ_rr, σ_rθ | Δx (a/Δx), packing, correction, corrected momentum |
 //! | [`brazilian`] (C5): the flattened disc to its peak | σ_t π D/(2 · Hondros factor) | Δx, platen speed, coupling |
+//! | [`NotchedBar::run`] (issue 16): a notched bar pulled apart | G_f per unit ligament | Δx, the crack band (G_f, h_b) |
 
 use crate::boundary::{Slip, Wall};
 use crate::coupling::{Coupling, CouplingKind, PairMask, RowMask, StressDegradation};
@@ -28,7 +29,9 @@ use crate::specimen::Specimen;
 use serde::Serialize;
 use std::time::Instant;
 
+mod bar;
 mod hole;
+pub use bar::{BarOutcome, NotchedBar};
 pub use hole::{Hole, HoleOutcome, HolePacking, kirsch_displacement, kirsch_stress};
 
 /// Kernel choice.

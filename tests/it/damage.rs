@@ -2,68 +2,16 @@
 //! fracture energy G_f per unit ligament at every resolution, softens instead of failing at
 //! once, and its softening state is deterministic and restorable.
 
+use iksph::accuracy::{BarOutcome, NotchedBar};
 use iksph::prelude::*;
 
-const L: f64 = 0.04;
-const W: f64 = 0.01;
-const NOTCH: f64 = 0.002;
-
-/// What the pulled bar did: dissipated energy per unit ligament \[J/m²\], the mean σ_xx across
-/// the ligament at the end \[Pa\], failed and softening particles, the state digest.
-struct Pulled {
-    energy_per_ligament: f64,
-    sigma_mid: f64,
-    failed: usize,
-    softening: usize,
-    digest: u64,
-}
-
-/// A 40 × 10 mm bar of the paper's rock (σ_t 2 MPa) with a 2 mm edge notch (a cut) at mid-length,
-/// its 4 mm end grips pulled apart at 2 × 0.05 m/s until the opening is 40 µm.
-fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> Pulled {
-    let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(L, W), dx).unwrap();
-    let notch = Fissure::new(Vector::new(0.5 * L, -0.001), Vector::new(0.5 * L, NOTCH)).unwrap();
-    s.seed_fissures(&[notch], &Pdsm::new(dx).with_action(PdsmAction::Cut))
-        .unwrap();
-    let rock = iksph::paper::paper_rock();
-    let v = 0.05;
-    let pull = PrescribedVelocity::new(move |_t, x: Vector| {
-        if x.x < 0.004 {
-            Some(Vector::new(-v, 0.0))
-        } else if x.x > L - 0.004 {
-            Some(Vector::new(v, 0.0))
-        } else {
-            None
-        }
-    });
-    let b = Simulation::builder(s)
-        .material(Material::elastic(rock).with_failure(iksph::paper::paper_strength()))
-        .effects((pull, ArtificialViscosity::new(0.3, 0.3).unwrap()));
-    let b = match band {
-        Some(band) => b.crack_band(band),
-        None => b,
-    };
-    let mut sim = b.build().unwrap();
+/// The notched bar (`accuracy::NotchedBar`) at `dx` with `band`, on `threads` threads.
+fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> BarOutcome {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| sim.run_until(20e-6 / v).unwrap());
-    let n = sim.len();
-    let mid: Vec<usize> = (0..n)
-        .filter(|&i| (sim.initial_positions()[i].x - 0.5 * L).abs() < 2.0 * dx)
-        .collect();
-    let sigma_mid = mid.iter().map(|&i| sim.stress(i).xx).sum::<f64>() / mid.len() as f64;
-    let modes = sim.failure_modes().unwrap();
-    Pulled {
-        energy_per_ligament: sim.fracture_dissipation() / (W - NOTCH),
-        sigma_mid,
-        failed: modes.iter().filter(|m| m.is_failed()).count(),
-        softening: sim
-            .damage()
-            .map_or(0, |d| d.iter().filter(|&&d| d > 0.0 && d < 1.0).count()),
-        digest: sim.state_digest(),
-    }
+    pool.install(|| NotchedBar { dx, band }.run().unwrap())
 }
 
 fn band(g_f: f64) -> CrackBand {
@@ -76,7 +24,7 @@ fn band(g_f: f64) -> CrackBand {
 #[test]
 fn the_crack_band_dissipates_g_f_per_ligament_at_every_resolution() {
     let g_f = 5.0;
-    let runs: Vec<Pulled> = [1e-3, 0.5e-3, 0.25e-3]
+    let runs: Vec<BarOutcome> = [1e-3, 0.5e-3, 0.25e-3]
         .into_iter()
         .map(|dx| pulled_bar(dx, Some(band(g_f)), 2))
         .collect();
