@@ -31,8 +31,10 @@
 //! (Bažant & Oh 1983, Eq. 9; the energy density under the curve is ½ σ_0 ε_f). The band width
 //! is a multiple of the particle spacing, h_b = `band_width_over_dx` · Δx. The softening is
 //! stable at the particle scale only if ε_f > κ_0, i.e. `h_b < 2 E G_f / σ_0²` (no snap-back;
-//! [`CrackBand::check_no_snap_back`]). Damage never heals; it is not driven by compression
-//! (shear failures stay instantaneous).
+//! [`CrackBand::check_no_snap_back`]). Damage never heals; it is not driven by compression.
+//! Shear failures stay instantaneous unless [`CrackBand::with_shear`] gives a mode-II energy:
+//! then the same law acts on the in-plane maximum shear stress τ = (σ_1 − σ_2)/2 with the
+//! shear modulus G and G_II.
 
 use crate::error::{Error, Result, positive};
 use serde::{Deserialize, Serialize};
@@ -152,7 +154,7 @@ impl CrackBand {
     /// Fracture strain ε_f = 2 G_f / (σ_0 h_b) for onset stress `onset` \[Pa\] at spacing `dx`.
     #[inline]
     pub fn fracture_strain(&self, onset: f64, dx: f64) -> f64 {
-        2.0 * self.fracture_energy / (onset * self.band_width(dx))
+        fracture_window(self.fracture_energy, onset, self.band_width(dx))
     }
     /// Damage D ∈ \[0, 1\] of a particle with onset stress `onset` and largest effective major
     /// stress `peak` since \[Pa\], at spacing `dx`. 1 when ε_f ≤ κ_0 (a band too wide to soften:
@@ -198,13 +200,20 @@ impl CrackBand {
     }
 }
 
+/// The strain at which a band of width `hb` \[m\] starting from `onset` \[Pa\] has dissipated
+/// `g` \[J/m²\]: ε_f = 2 g / (onset · hb) (Bažant & Oh 1983).
+#[inline]
+fn fracture_window(g: f64, onset: f64, hb: f64) -> f64 {
+    2.0 * g / (onset * hb)
+}
+
 /// Linear softening of energy `g` \[J/m²\] over a band `hb` \[m\] for a measure of modulus
 /// `modulus` \[Pa\]: D(κ) = (ε_f/κ)(κ − κ_0)/(ε_f − κ_0), κ = peak/modulus, κ_0 = onset/modulus,
 /// ε_f = 2g/(onset·hb); 1 once κ ≥ ε_f or when ε_f ≤ κ_0 (no softening possible).
 #[inline]
 fn linear_damage(g: f64, modulus: f64, onset: f64, peak: f64, hb: f64) -> f64 {
     let (k0, k) = (onset / modulus, peak.max(onset) / modulus);
-    let ef = 2.0 * g / (onset * hb);
+    let ef = fracture_window(g, onset, hb);
     if ef <= k0 || k >= ef {
         1.0
     } else {
@@ -218,7 +227,7 @@ fn linear_dissipated(g: f64, modulus: f64, onset: f64, peak: f64, hb: f64) -> f6
         return 0.0;
     }
     let (k0, k) = (onset / modulus, peak.max(onset) / modulus);
-    let ef = (2.0 * g / (onset * hb)).max(k0);
+    let ef = fracture_window(g, onset, hb).max(k0);
     let k = k.min(ef);
     let s = if ef > k0 {
         onset * (ef - k) / (ef - k0)

@@ -419,13 +419,17 @@ where
             if let (Some((sf, d)), Some(cb)) = (band, this.crack_band.as_ref()) {
                 // Tension softens over the band; shear too with a mode-II energy, else it
                 // fails at once. A softening particle that the criterion reports in the other
-                // mode fails at once in that mode.
+                // mode fails at once in that mode; so does one whose measure at the onset is
+                // not positive (a custom criterion's verdict with nothing to soften from).
                 let tau = 0.5 * (principal.major - principal.minor);
                 if sf.onset == 0.0 {
-                    if new == FailureMode::Tensile {
-                        sf.onset = principal.major.max(f64::MIN_POSITIVE);
-                    } else if new == FailureMode::Shear && cb.shear_fracture_energy().is_some() {
-                        sf.onset = tau.max(f64::MIN_POSITIVE);
+                    if new == FailureMode::Tensile && principal.major > 0.0 {
+                        sf.onset = principal.major;
+                    } else if new == FailureMode::Shear
+                        && tau > 0.0
+                        && cb.shear_fracture_energy().is_some()
+                    {
+                        sf.onset = tau;
                         sf.shear = true;
                     }
                 }

@@ -49,16 +49,20 @@ pub fn two_disc_collision(corrected_momentum: bool) -> (f64, f64) {
         .build()
         .unwrap();
     let p0 = sim.linear_momentum();
-    let scale: f64 = sim
-        .velocities()
-        .iter()
-        .zip(sim.masses())
-        .map(|(v, m)| m * v.length())
-        .sum();
+    let scale = momentum_scale(sim.velocities(), sim.masses());
     let ke0 = sim.kinetic_energy();
     sim.run_until(60e-6).unwrap();
     (
         (sim.linear_momentum() - p0).length() / scale,
         sim.kinetic_energy() / ke0,
     )
+}
+
+/// Σ m |v| \[kg m/s per m\]: the scale against which a momentum error is round-off.
+pub fn momentum_scale(velocities: &[iksph::Vector], masses: &[f64]) -> f64 {
+    velocities
+        .iter()
+        .zip(masses)
+        .map(|(v, m)| m * v.length())
+        .sum()
 }

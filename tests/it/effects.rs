@@ -112,12 +112,7 @@ fn artificial_stress_and_xsph_run_and_conserve_momentum() {
         .build()
         .unwrap();
     let p0 = sim.linear_momentum();
-    let scale: f64 = sim
-        .velocities()
-        .iter()
-        .zip(sim.masses())
-        .map(|(v, m)| m * v.length())
-        .sum();
+    let scale = common::momentum_scale(sim.velocities(), sim.masses());
     sim.run_steps(200).unwrap();
     assert!((sim.linear_momentum() - p0).length() < 1e-12 * scale);
 }

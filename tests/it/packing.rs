@@ -206,21 +206,34 @@ fn nonlocal_failure_keeps_the_intact_strength() {
     assert_eq!(v["first_failure"]["mode"], "Shear");
 }
 
+/// Specimen (1) at `dx` on the square and the hexagonal packing (`nonlocal` as in
+/// [`run_specimen`]), their peaks asserted within 7 % of each other; the two summaries.
+fn packing_pair(dx: f64, nonlocal: bool) -> (serde_json::Value, serde_json::Value) {
+    let sq = run_specimen("single_flaw", dx, "square", nonlocal);
+    let hex = run_specimen("single_flaw", dx, "hexagonal", nonlocal);
+    let peak = |v: &serde_json::Value| v["peak_stress"].as_f64().unwrap();
+    println!(
+        "single flaw at {} mm, {}: square {:.3} MPa, hexagonal {:.3} MPa",
+        dx * 1e3,
+        if nonlocal {
+            "nonlocal + corrected momentum"
+        } else {
+            "crack band"
+        },
+        peak(&sq) / 1e6,
+        peak(&hex) / 1e6
+    );
+    assert!((peak(&hex) / peak(&sq) - 1.0).abs() < 0.07);
+    (sq, hex)
+}
+
 /// Issue 16, target 1 at 1.25 mm (docs/fracture.md): with the nonlocal check and the corrected
 /// momentum, specimen (1) on the square and the hexagonal packing peaks within 7 % (plain:
 /// 10.4 against 3.9 MPa), fails first in tension at the tips, and both wings turn within 15° of
 /// the load axis. (At 2.5 mm the two packings still differ by 31 %: see the doc.)
 #[test]
 fn square_and_hexagonal_packings_agree_with_the_nonlocal_check() {
-    let sq = run_specimen("single_flaw", 1.25e-3, "square", true);
-    let hex = run_specimen("single_flaw", 1.25e-3, "hexagonal", true);
-    let peak = |v: &serde_json::Value| v["peak_stress"].as_f64().unwrap();
-    println!(
-        "single flaw at 1.25 mm, nonlocal + corrected momentum: square {:.3} MPa, hexagonal {:.3} MPa",
-        peak(&sq) / 1e6,
-        peak(&hex) / 1e6
-    );
-    assert!((peak(&hex) / peak(&sq) - 1.0).abs() < 0.07);
+    let (sq, hex) = packing_pair(1.25e-3, true);
     for v in [&sq, &hex] {
         assert_eq!(v["first_failure"]["mode"], "Tensile");
         for tip in v["tips"].as_array().unwrap() {
@@ -240,15 +253,7 @@ fn square_and_hexagonal_packings_agree_with_the_nonlocal_check() {
 /// directions agree within 10°. (At 1.25 mm they differ by 9.6 %, at 0.625 mm by 2.2 %.)
 #[test]
 fn square_and_hexagonal_packings_agree_with_the_crack_band() {
-    let sq = run_specimen("single_flaw", 2.5e-3, "square", false);
-    let hex = run_specimen("single_flaw", 2.5e-3, "hexagonal", false);
-    let peak = |v: &serde_json::Value| v["peak_stress"].as_f64().unwrap();
-    println!(
-        "single flaw at 2.5 mm, crack band: square {:.3} MPa, hexagonal {:.3} MPa",
-        peak(&sq) / 1e6,
-        peak(&hex) / 1e6
-    );
-    assert!((peak(&hex) / peak(&sq) - 1.0).abs() < 0.07);
+    let (sq, hex) = packing_pair(2.5e-3, false);
     let far = |v: &serde_json::Value| -> Vec<f64> {
         v["tips"]
             .as_array()
