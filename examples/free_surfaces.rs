@@ -8,14 +8,17 @@
 //!
 //! The last four lines are the comparison, for `--treatment` (default
 //! `corrected-momentum`): Kirsch at 20 particles across the radius (ring packing, K0 = 0),
-//! the plate at H/Δx = 10, a lattice rotated by 30°. `--study` first prints every treatment,
-//! packing, far field and resolution (≈ 10 min on 2 cores); `--quick` halves the resolutions.
+//! the plate at H/Δx = 10, a lattice rotated by 30° (its particles given their Voronoi cells in
+//! the block, between platens of `--wall`, default `dummy`). `--study` first prints every
+//! treatment, packing, far field, resolution and wall model (≈ 12 min on 2 cores); `--quick`
+//! halves the resolutions.
 //!
 //! Run: `cargo run --release --example free_surfaces [-- --study] [--quick]`
 use clap::Parser;
 use iksph::accuracy::{
     Hole, HolePacking, Knobs, plane_strain_modulus, plane_strain_modulus_rotated, plate_period,
 };
+use iksph::boundary::WallModel;
 
 #[derive(Parser)]
 #[command(about = "Free-surface accuracy: Kirsch hole, plate period, rotated lattice")]
@@ -23,6 +26,9 @@ struct Flags {
     /// plain | correction | corrected-momentum
     #[arg(long, default_value = "corrected-momentum")]
     treatment: String,
+    /// Platens of the rotated block: mirror | dummy.
+    #[arg(long, default_value = "dummy")]
+    wall: String,
     /// Print the whole study first.
     #[arg(long)]
     study: bool,
@@ -57,6 +63,17 @@ fn treat(k: Knobs, name: &str) -> Knobs {
     }
 }
 
+fn wall_model(name: &str) -> WallModel {
+    match name {
+        "mirror" => WallModel::Mirror,
+        "dummy" => WallModel::Dummy,
+        other => {
+            eprintln!("error: --wall {other}: expected mirror or dummy");
+            std::process::exit(2);
+        }
+    }
+}
+
 fn pct(e: f64) -> String {
     format!("{:+.2}", 100.0 * e)
 }
@@ -76,6 +93,7 @@ fn main() -> iksph::Result<()> {
     let f = Flags::parse();
     let q = if f.quick { 2.0 } else { 1.0 };
     let treatments = ["plain", "correction", "corrected-momentum"];
+    let wall = wall_model(&f.wall);
     if f.study {
         println!(
             "| treatment | packing | K0 | a/Δx | particles | wall | crown | profile to 3a | operator wall | E_kin/E_strain | s |"
@@ -102,22 +120,30 @@ fn main() -> iksph::Result<()> {
         }
         println!();
         println!(
-            "| treatment | plate H/Δx | period error | block lattice angle | modulus error vs aligned |"
+            "| treatment | plate H/Δx | period error | walls | block lattice angle | modulus error vs aligned |"
         );
-        println!("|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|");
         for t in treatments {
             for hdx in [10.0 / q, 20.0 / q] {
                 let p = plate_period(&treat(Knobs::at(0.02 / hdx), t))?;
                 println!(
-                    "| {t} | {hdx} | {} % | | |",
+                    "| {t} | {hdx} | {} % | | | |",
                     pct(p.value / p.reference - 1.0)
                 );
             }
-            let k = treat(Knobs::at(1.25e-3 * q), t);
-            let e0 = plane_strain_modulus(&k)?.value;
-            for angle in [15.0, 30.0, 45.0] {
-                let e = plane_strain_modulus_rotated(&k, angle)?.value;
-                println!("| {t} | | | {angle}° | {} % |", pct(e / e0 - 1.0));
+            for model in [WallModel::Mirror, WallModel::Dummy] {
+                let k = Knobs {
+                    wall_model: model,
+                    ..treat(Knobs::at(1.25e-3 * q), t)
+                };
+                let e0 = plane_strain_modulus(&k)?.value;
+                for angle in [15.0, 30.0, 45.0] {
+                    let e = plane_strain_modulus_rotated(&k, angle)?.value;
+                    println!(
+                        "| {t} | | | {model:?} | {angle}° | {} % |",
+                        pct(e / e0 - 1.0)
+                    );
+                }
             }
         }
         println!();
@@ -125,7 +151,10 @@ fn main() -> iksph::Result<()> {
     let t = f.treatment.as_str();
     let o = hole(20.0 / q, 0.0, HolePacking::Rings, t)?;
     let p = plate_period(&treat(Knobs::at(0.02 / (10.0 / q)), t))?;
-    let k = treat(Knobs::at(1.25e-3 * q), t);
+    let k = Knobs {
+        wall_model: wall,
+        ..treat(Knobs::at(1.25e-3 * q), t)
+    };
     let e0 = plane_strain_modulus(&k)?.value;
     let e30 = plane_strain_modulus_rotated(&k, 30.0)?.value;
     println!("kirsch wall error: {}", pct(o.wall_error));

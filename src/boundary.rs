@@ -1,5 +1,6 @@
-//! Type II (mirror) virtual-particle walls: fixed walls, rollers and rigid loading platens
-//! (Liu & Liu 2003; PHYSICS.md A.16).
+//! Virtual-particle walls: fixed walls, rollers and rigid loading platens, as Type II mirror
+//! ghosts (Liu & Liu 2003; PHYSICS.md A.16) or as a fixed lattice of dummy particles
+//! ([`WallModel::Dummy`]; Marrone et al. 2011, Adami et al. 2012).
 //!
 //! A wall is an infinite line through `point` with unit normal `n` pointing **into the
 //! material**. For every real particle i within the support radius of the wall, each particle j
@@ -14,6 +15,20 @@
 //! existing neighbour list suffices). The wall **reaction** is the force the material exerts on the
 //! wall, `−Σ_i m_i a_i^(ghost)` \[N per m of thickness\]; for a platen pressing a specimen, the
 //! axial stress is `|reaction · n| / width`.
+//!
+//! **Dummy walls** ([`WallModel::Dummy`]): the mirror ghosts of a face that is not a lattice row
+//! (a rotated or irregular packing) leave gaps of up to 2Δx across the wall, a seam that takes up
+//! most of a platen's closure (docs/validation.md). A dummy wall instead places its own square
+//! lattice of spacing Δx behind the wall, rows at `(k + ½)Δx` (k = 0, 1, … while inside the
+//! support), columns at a phase fixed at build from the real particle nearest the wall (so on an
+//! aligned face the dummies sit exactly where the mirror ghosts would). Dummy d takes the state
+//! interpolated at its mirror point `x_m = x_d + 2 δ_d n` (δ_d its depth behind the wall) by
+//! linear moving least squares (exact for a linear field; Shepard's
+//! `Σ_j V_j q_j W(x_m − x_j) / Σ_j V_j W(x_m − x_j)` where fewer than three particles, or
+//! particles on one line, make it ill-posed), then mirrored as a ghost's is: ρ_d = ρ̃,
+//! σ_d = M σ̃ M, v_d from ṽ by the slip rule, volume Δx² (m_d = ρ_d Δx²). A dummy with no real
+//! particle within the support of its mirror point is left out. The reaction is read as for the
+//! mirror wall, from the dummies' pair forces.
 
 use crate::error::{Error, Result, non_negative};
 use crate::math::Vector;
@@ -28,7 +43,24 @@ pub enum Slip {
     NoSlip,
 }
 
-/// A planar mirror wall, possibly moving at a prescribed velocity (a rigid platen).
+/// How a wall appears in the pair sums (see the module documentation).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallModel {
+    /// Mirror ghosts of the real particles near the wall (Type II): exact on a face that is a
+    /// lattice row, a seam on any other face.
+    #[default]
+    Mirror,
+    /// A fixed lattice of dummy particles behind the wall with the state interpolated at their
+    /// mirror points: any face. On a face that is not a lattice row it still leaves part of the
+    /// contact soft (a 25 mm block rotated by 30°: −12 % of the aligned modulus at Δx 1.25 mm,
+    /// −9 % at 0.625 mm, through SPH's zero-energy mode excited at the ragged contact), and with
+    /// h = 2 Δx such a block is unstable: use it at the default h = 1.2 Δx
+    /// (docs/validation.md, "Free surfaces").
+    Dummy,
+}
+
+/// A planar wall, possibly moving at a prescribed velocity (a rigid platen).
 ///
 /// ```
 /// use iksph::{Vector, boundary::{Slip, Wall}};
@@ -42,6 +74,7 @@ pub struct Wall {
     point: Vector,
     normal: Vector,
     slip: Slip,
+    model: WallModel,
     velocity: Vector,
     ramp_time: f64,
     displacement: Vector,
@@ -56,6 +89,7 @@ impl Wall {
             point,
             normal,
             slip,
+            model: WallModel::Mirror,
             velocity: Vector::ZERO,
             ramp_time: 0.0,
             displacement: Vector::ZERO,
@@ -65,6 +99,11 @@ impl Wall {
     /// The wall moves at `velocity` \[m/s\] (a rigid loading platen).
     pub fn moving(mut self, velocity: Vector) -> Self {
         self.velocity = velocity;
+        self
+    }
+    /// Represent the wall by `model` (default [`WallModel::Mirror`]).
+    pub fn with_model(mut self, model: WallModel) -> Self {
+        self.model = model;
         self
     }
     /// Ramp the velocity linearly from 0 over `ramp_time` \[s\] (avoids a loading shock).
@@ -124,6 +163,10 @@ impl Wall {
     pub fn slip(&self) -> Slip {
         self.slip
     }
+    /// How the wall appears in the pair sums.
+    pub fn model(&self) -> WallModel {
+        self.model
+    }
 
     pub(crate) fn validate(&mut self, index: usize) -> Result<()> {
         let len = self.normal.length();
@@ -157,6 +200,7 @@ impl Wall {
             normal: self.normal,
             velocity: self.velocity_at(t),
             no_slip: self.slip == Slip::NoSlip,
+            dummy: self.model == WallModel::Dummy,
         }
     }
 }
@@ -168,6 +212,8 @@ pub(crate) struct WallGeometry {
     pub normal: Vector,
     pub velocity: Vector,
     pub no_slip: bool,
+    /// A dummy-lattice wall (skipped by the mirror-ghost loops).
+    pub dummy: bool,
 }
 
 impl WallGeometry {
@@ -175,6 +221,11 @@ impl WallGeometry {
     #[inline]
     pub fn distance(&self, x: Vector) -> f64 {
         (x - self.point).dot(self.normal)
+    }
+    /// Unit tangent `(−n_y, n_x)`.
+    #[inline]
+    pub fn tangent(&self) -> Vector {
+        Vector::new(-self.normal.y, self.normal.x)
     }
     /// Ghost velocity of a particle with velocity v.
     #[inline]

@@ -25,7 +25,7 @@
 //! | [`material`], [`physics`] | elastic constants and materials; the stress update |
 //! | [`specimen`] | [`Specimen`]: particle sets (lattice fills, shapes, Morton order) |
 //! | [`fissure`] | PDSM fissure seeding |
-//! | [`boundary`] | Type II mirror walls and rigid platens |
+//! | [`boundary`] | walls and rigid platens: mirror ghosts or a dummy lattice |
 //! | [`loading`] | loading runs: platens, curves, samples, records, stop options |
 //! | [`cracks`] | crack analytics: cracks, flaw tips, coalescence, the curve's thresholds |
 //! | [`paper`] | the paper's specimens, one file each |
@@ -98,7 +98,7 @@ pub use specimen::Specimen;
 
 /// The names an embedding program usually needs.
 pub mod prelude {
-    pub use crate::boundary::{Slip, Wall};
+    pub use crate::boundary::{Slip, Wall, WallModel};
     pub use crate::coupling::{Coupling, DefaultCoupling, PairMask, RowMask, StressDegradation};
     pub use crate::damage::CrackBand;
     pub use crate::effects::{

@@ -38,8 +38,17 @@ use serde::{Deserialize, Serialize};
 /// The nominal axial strain is `(d_top − d_bottom)·ŷ / H` and the axial stress is
 /// `reaction_top · ŷ / W` (compression-positive for both), see [`axial_stress_strain`].
 pub fn compression_platens(specimen: &Specimen, speed: f64, ramp_time: f64) -> Result<[Wall; 2]> {
-    positive("platen_speed", speed)?;
     let (lo, hi) = specimen.bounds();
+    platens_between(lo.y, hi.y, speed, ramp_time)
+}
+
+/// The platens of [`compression_platens`] on the lines y = `bottom` and y = `top` \[m\] (e.g.
+/// the faces of the box a [`Specimen::with_voronoi_areas`] set tiles, when its particles do
+/// not reach them).
+pub fn platens_between(bottom: f64, top: f64, speed: f64, ramp_time: f64) -> Result<[Wall; 2]> {
+    positive("platen_speed", speed)?;
+    positive("platen_gap", top - bottom)?;
+    let (lo, hi) = (Vector::new(0.0, bottom), Vector::new(0.0, top));
     let half = 0.5 * speed;
     Ok([
         Wall::new(lo, Vector::Y, Slip::Free)

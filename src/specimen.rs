@@ -8,6 +8,7 @@ use crate::error::{Error, Result, positive};
 use crate::failure::FailureMode;
 use crate::fissure::Fissure;
 use crate::math::{Stress, Vector};
+use rayon::prelude::*;
 
 /// The most lattice points a fill may visit: a simulation indexes its particles with `u32`.
 pub const MAX_LATTICE_POINTS: f64 = u32::MAX as f64;
@@ -437,8 +438,77 @@ impl Specimen {
         }
     }
 
+    /// Give every particle the area of its Voronoi cell among all the particles, clipped to the
+    /// box `lo`–`hi` \[m\] the specimen stands for (issue 15: an imported or rotated particle
+    /// set whose faces are not lattice rows). The cells tile the box, so the mass is ρ0 × the
+    /// box's area whatever the packing, and a particle on a ragged face carries the material
+    /// between it and the face. A cell is sought within 3Δx of its particle (a hole in the set
+    /// wider than that is left empty). Errors: a box that is empty or not finite
+    /// ([`Error::InvalidParameter`] naming `box_width` or `box_height`), a particle outside it
+    /// ([`Error::InvalidParameter`] naming `position` with the particle's index as the value).
+    pub fn with_voronoi_areas(mut self, lo: Vector, hi: Vector) -> Result<Self> {
+        positive("box_width", hi.x - lo.x)?;
+        positive("box_height", hi.y - lo.y)?;
+        if let Some(i) = self
+            .position
+            .iter()
+            .position(|p| !(p.cmpge(lo).all() && p.cmple(hi).all()))
+        {
+            return Err(Error::InvalidParameter {
+                name: "position",
+                value: i as f64,
+                reason: "the particle with this index lies outside the Voronoi box",
+            });
+        }
+        let dx = self.dx;
+        // Buckets of side Δx over the box; a cell within R = 3Δx needs the neighbours within 2R.
+        let nb = ((hi - lo) / dx).ceil().as_uvec2().max(glam::UVec2::ONE);
+        let bucket = |p: Vector| {
+            let c = ((p - lo) / dx).floor().as_ivec2();
+            (c.x.clamp(0, nb.x as i32 - 1), c.y.clamp(0, nb.y as i32 - 1))
+        };
+        let mut start = vec![0usize; (nb.x * nb.y) as usize + 1];
+        for &p in &self.position {
+            let (bx, by) = bucket(p);
+            start[(by as u32 * nb.x + bx as u32) as usize + 1] += 1;
+        }
+        for k in 1..start.len() {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut members = vec![0u32; self.len()];
+        for (i, &p) in self.position.iter().enumerate() {
+            let (bx, by) = bucket(p);
+            let b = (by as u32 * nb.x + bx as u32) as usize;
+            members[fill[b]] = i as u32;
+            fill[b] += 1;
+        }
+        let (r, reach) = (3.0 * dx, 6);
+        let x = &self.position;
+        self.area = x
+            .par_iter()
+            .enumerate()
+            .map(|(i, &p)| {
+                let (bx, by) = bucket(p);
+                let ys = (by - reach).max(0)..=(by + reach).min(nb.y as i32 - 1);
+                let xs = (bx - reach).max(0)..=(bx + reach).min(nb.x as i32 - 1);
+                let near = ys
+                    .flat_map(|cy| {
+                        xs.clone()
+                            .map(move |cx| (cy as u32 * nb.x + cx as u32) as usize)
+                    })
+                    .flat_map(|c| members[start[c]..start[c + 1]].iter())
+                    .filter(|&&j| j as usize != i)
+                    .map(|&j| x[j as usize]);
+                clipped_cell_area(p, near, (lo, hi), r)
+            })
+            .collect();
+        Ok(self)
+    }
+
     /// Each particle's area \[m²\] (its volume per unit thickness; mass = ρ0 × area): dx² for
-    /// every fill but the jittered one, whose particles get their Voronoi cells.
+    /// every fill but the jittered one, whose particles get their Voronoi cells, and a set given
+    /// [`Specimen::with_voronoi_areas`].
     pub fn areas(&self) -> Vec<f64> {
         if self.area.is_empty() {
             vec![self.dx * self.dx; self.len()]
@@ -558,31 +628,38 @@ fn voronoi_area(
     grid: &[Vector],
     n: (usize, usize),
     (i, j): (usize, usize),
-    (lo, hi): (Vector, Vector),
+    bounds: (Vector, Vector),
     dx: f64,
 ) -> f64 {
-    let p = grid[j * n.0 + i];
-    let r = 2.5 * dx;
-    let (a, b) = (p - Vector::splat(r), p + Vector::splat(r));
-    let (a, b) = (a.max(lo), b.min(hi));
-    let mut poly = vec![a, Vector::new(b.x, a.y), b, Vector::new(a.x, b.y)];
     let range = |c: usize, len: usize| c.saturating_sub(2)..(c + 3).min(len);
-    for jj in range(j, n.1) {
-        for ii in range(i, n.0) {
-            if (ii, jj) == (i, j) {
-                continue;
-            }
-            let q = grid[jj * n.0 + ii];
+    let near = range(j, n.1)
+        .flat_map(|jj| range(i, n.0).map(move |ii| (ii, jj)))
+        .filter(|&c| c != (i, j))
+        .map(|(ii, jj)| grid[jj * n.0 + ii]);
+    clipped_cell_area(grid[j * n.0 + i], near, bounds, 2.5 * dx)
+}
+
+/// Area of the Voronoi cell of `p` among the points `near`, clipped to the box `(lo, hi)` and
+/// to the square of half-side `r` about `p`: that square ∩ the box, cut by the bisector
+/// half-plane of every point of `near` within 2r, then the shoelace formula.
+fn clipped_cell_area(
+    p: Vector,
+    near: impl Iterator<Item = Vector>,
+    (lo, hi): (Vector, Vector),
+    r: f64,
+) -> f64 {
+    let (a, b) = (
+        (p - Vector::splat(r)).max(lo),
+        (p + Vector::splat(r)).min(hi),
+    );
+    let mut poly = vec![a, Vector::new(b.x, a.y), b, Vector::new(a.x, b.y)];
+    for q in near {
+        if (q - p).length_squared() <= 4.0 * r * r {
             let (m, d) = ((p + q) * 0.5, q - p);
             poly = clip_half_plane(&poly, |x| (x - m).dot(d));
         }
     }
-    let mut twice = 0.0;
-    for k in 0..poly.len() {
-        let (u, v) = (poly[k], poly[(k + 1) % poly.len()]);
-        twice += u.x * v.y - v.x * u.y;
-    }
-    0.5 * twice.abs()
+    polygon_area(&poly).abs()
 }
 
 /// The part of the convex polygon `poly` where `f(x) ≤ 0` (Sutherland–Hodgman, one edge).

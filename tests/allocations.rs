@@ -48,7 +48,7 @@ fn steps_after_the_first_allocate_nothing() {
     // The same with a neighbour rebuild every step (no Verlet skin).
     let (specimen, _) = test.specimen().unwrap();
     let [b, t] = iksph::loading::compression_platens(&specimen, test.platen_speed, 1e-5).unwrap();
-    let mut sim = Simulation::builder(specimen)
+    let mut sim = Simulation::builder(specimen.clone())
         .material(Material::elastic(test.rock).with_failure(test.strength))
         .coupling(StressDegradation)
         .wall(b)
@@ -74,4 +74,22 @@ fn steps_after_the_first_allocate_nothing() {
     );
     assert!(sim.neighbour_rebuilds() >= 100);
     assert_eq!(n, 0, "{n} allocations in 100 rebuilding steps");
+
+    // Dummy-wall platens: the dummy grids and weights are rebuilt every step in place.
+    let [b, t] = iksph::loading::compression_platens(&specimen, test.platen_speed, 1e-5).unwrap();
+    let mut sim = Simulation::builder(specimen)
+        .material(Material::elastic(test.rock).with_failure(test.strength))
+        .wall(b.with_model(WallModel::Dummy))
+        .wall(t.with_model(WallModel::Dummy))
+        .effects((ArtificialViscosity::new(0.3, 0.3).unwrap(),))
+        .build()
+        .unwrap();
+    sim.run_steps(3).unwrap();
+    ALLOCS.store(0, Ordering::SeqCst);
+    COUNTING.store(true, Ordering::SeqCst);
+    sim.run_steps(200).unwrap();
+    COUNTING.store(false, Ordering::SeqCst);
+    let n = ALLOCS.load(Ordering::SeqCst);
+    println!("allocations in 200 steps with dummy walls: {n}");
+    assert_eq!(n, 0, "{n} allocations in 200 steps with dummy walls");
 }

@@ -13,13 +13,13 @@
 //! | [`brazilian`] (C5): the flattened disc to its peak | σ_t π D/(2 · Hondros factor) | Δx, platen speed, coupling |
 //! | [`NotchedBar::run`] (issue 16): a notched bar pulled apart | G_f per unit ligament | Δx, the crack band (G_f, h_b) |
 
-use crate::boundary::{Slip, Wall};
+use crate::boundary::{Slip, Wall, WallModel};
 use crate::coupling::{Coupling, CouplingKind, PairMask, RowMask, StressDegradation};
 use crate::effects::{ArtificialStress, ArtificialViscosity, PrescribedVelocity, Xsph};
 use crate::error::Result;
 use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::loading::{
-    LoadingOptions, Record, axial_stress_strain, compression_platens, least_squares_slope,
+    LoadingOptions, Record, axial_stress_strain, least_squares_slope, platens_between,
 };
 use crate::material::{Elastic, Material};
 use crate::math::Vector;
@@ -62,6 +62,8 @@ pub struct Knobs {
     pub rate: f64,
     /// Fracture coupling (strength problems).
     pub coupling: CouplingKind,
+    /// How the platens and walls appear in the pair sums (problems with walls).
+    pub wall_model: WallModel,
 }
 
 impl Knobs {
@@ -77,6 +79,7 @@ impl Knobs {
             courant: 0.3,
             rate: 1.0,
             coupling: CouplingKind::StressDegradation,
+            wall_model: WallModel::Mirror,
         }
     }
 }
@@ -226,8 +229,12 @@ pub fn plane_strain_modulus(k: &Knobs) -> Result<Outcome> {
 }
 
 /// C2 on a square lattice rotated by `angle_deg` about the block's centre and clipped to the
-/// block (particle centres inside it), so the faces against the platens are not lattice rows
-/// (issue 15): the reference is still E/(1 − ν²).
+/// block ([`rotated_lattice`]), so the faces against the platens are not lattice rows
+/// (issue 15). Each particle's area is its Voronoi cell in the block
+/// ([`Specimen::with_voronoi_areas`]: the mass is the block's whatever the angle) and the
+/// platens stand on the block's faces y = 0 and y = H ([`platens_between`]), so stress and
+/// strain are read on the same 25 × 25 mm as the aligned block's; the reference is still
+/// E/(1 − ν²).
 pub fn plane_strain_modulus_rotated(k: &Knobs, angle_deg: f64) -> Result<Outcome> {
     with_kernel!(k, modulus_with(k, angle_deg))
 }
@@ -263,13 +270,14 @@ fn modulus_with<K: Kernel>(kernel: K, k: &Knobs, angle_deg: f64) -> Result<Outco
         Specimen::rectangle(Vector::ZERO, Vector::new(w, h), k.dx)?
     } else {
         Specimen::from_positions(rotated_lattice(w, h, k.dx, angle_deg), k.dx)?
+            .with_voronoi_areas(Vector::ZERO, Vector::new(w, h))?
     };
     let transit = h / r.p_wave_speed();
     let t_load = 100.0 * transit;
-    let [b, t] = compression_platens(&s, 4e-4 * h / t_load, 10.0 * transit)?;
+    let [b, t] = platens_between(0.0, h, 4e-4 * h / t_load, 10.0 * transit)?;
     let mut sim = builder(kernel, s, k, r)
-        .wall(b)
-        .wall(t)
+        .wall(b.with_model(k.wall_model))
+        .wall(t.with_model(k.wall_model))
         .effects((ArtificialViscosity::new(0.2, 0.0)?,))
         .build()?;
     let mut pts = Vec::new();

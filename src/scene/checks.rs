@@ -91,6 +91,7 @@ fn field_of(name: &str) -> Option<&'static str> {
         "gravity" => "gravity.g_m_s2",
         "platen_speed" => "platens.speed_m_s",
         "ramp_time" => "platens.ramp_s",
+        "platen_gap" => "platens.top_y_m",
         "time_step" => "time.step_s",
         "courant" => "time.courant",
         _ => return None,

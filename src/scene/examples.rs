@@ -108,6 +108,7 @@ fn compression_scene(c: &Compression, description: &str) -> Scene {
         ramp_s: Some(5.0 * c.transit_time()),
         bottom_y_m: None,
         top_y_m: None,
+        wall: Default::default(),
     });
     s.effects.viscosity = viscosity(c.viscosity);
     s.effects.crack_contact = Some(ContactSpec { stiffness: 1.0 });
@@ -170,6 +171,7 @@ fn brazilian_scene() -> Scene {
         ramp_s: Some(5.0 * b.transit_time()),
         bottom_y_m: None,
         top_y_m: None,
+        wall: Default::default(),
     });
     s.effects.viscosity = viscosity(b.viscosity);
     s.effects.crack_contact = Some(ContactSpec { stiffness: 1.0 });
@@ -229,6 +231,7 @@ fn elastic_scene() -> Scene {
         ramp_s: Some(0.1 * t_load),
         bottom_y_m: None,
         top_y_m: None,
+        wall: Default::default(),
     });
     s.effects.viscosity = viscosity((0.2, 0.0));
     s.effects.gradient_correction = true;

@@ -324,6 +324,10 @@ pub struct PlatenSpec {
     /// Initial y of the top platen \[m\] (default: the specimen's top face).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_y_m: Option<f64>,
+    /// How the platens appear in the pair sums: `"mirror"` (default; exact on faces that are
+    /// lattice rows) or `"dummy"` (a fixed dummy lattice behind each platen; any face).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub wall: crate::boundary::WallModel,
 }
 
 /// `[gravity]`.

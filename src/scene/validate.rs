@@ -315,20 +315,14 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
                 }
             }
         }
-        let [mut b, mut t] =
-            crate::loading::compression_platens(specimen, speed, ramp).map_err(lib("platens"))?;
-        if let Some(y) = pl.bottom_y_m {
-            b = Wall::new(Vector::new(lo.x, y), Vector::Y, Slip::Free)
-                .moving(Vector::new(0.0, 0.5 * speed))
-                .with_ramp(ramp)
-                .map_err(lib("platens.ramp_s"))?;
-        }
-        if let Some(y) = pl.top_y_m {
-            t = Wall::new(Vector::new(hi.x, y), -Vector::Y, Slip::Free)
-                .moving(Vector::new(0.0, -0.5 * speed))
-                .with_ramp(ramp)
-                .map_err(lib("platens.ramp_s"))?;
-        }
+        let [b, t] = crate::loading::platens_between(
+            pl.bottom_y_m.unwrap_or(lo.y),
+            pl.top_y_m.unwrap_or(hi.y),
+            speed,
+            ramp,
+        )
+        .map_err(lib("platens"))?;
+        let (b, t) = (b.with_model(pl.wall), t.with_model(pl.wall));
         walls.push(b);
         walls.push(t);
     }

@@ -145,7 +145,7 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
         self.options.time_step = time_step;
         self
     }
-    /// Add a mirror wall or platen.
+    /// Add a wall or platen (mirror ghosts or a dummy lattice: [`Wall::with_model`]).
     pub fn wall(mut self, wall: Wall) -> Self {
         self.options.walls.push(wall);
         self
@@ -315,6 +315,7 @@ where
             grad: Vec::new(),
             wslot: Vec::new(),
             geometry: Vec::new(),
+            dum: Default::default(),
             profile: None,
             skin: o.skin_over_h * h,
             x_build: Vec::new(),
@@ -338,6 +339,7 @@ where
         if sim.corrected_momentum {
             sim.de.correction = vec![Matrix::IDENTITY; sim.st.position.len()];
         }
+        sim.init_dummies();
         sim.start()
     }
 }

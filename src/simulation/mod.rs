@@ -4,14 +4,15 @@
 //!
 //! 1. time step (fixed, or Courant-limited from the signal speeds);
 //! 2. neighbour list at x^n, kernel gradients per slot (and W per slot when an effect needs it);
-//!    With the corrected momentum ([`Builder::corrected_momentum`]): the Bonet–Lok matrices B_i;
+//!    dummy walls: the dummies located, their densities and velocities interpolated;
+//!    with the corrected momentum ([`Builder::corrected_momentum`]): the Bonet–Lok matrices B_i;
 //! 3. **particle pass**: EOS → p_i, signal speed c_i; P_i = σ_i/ρ_i² with σ = −pI + S; effect
-//!    `prepare`;
-//! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts), XSPH,
+//!    `prepare`; then the dummies' stress terms;
+//! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts + dummies), XSPH,
 //!    wall reactions; effect `finish` (gravity, Type I boundaries);
 //! 5. kick `v^{n+1/2} = v^{n−1/2} + ½(dt_{n−1} + dt_n) a^n`; velocity constraints;
 //! 6. **energy pass** (only with the energy equation);
-//! 7. **gradient pass** with v^{n+1/2}: kernel correction B_i (optional), velocity gradient L_i,
+//! 7. **gradient pass** with v^{n+1/2} (the dummies' velocities from it): kernel correction B_i (optional), velocity gradient L_i,
 //!    continuity dρ_i/dt;
 //! 8. drift: ρ to t_{n+1}, S by the objective Jaumann update; `x^{n+1} = x^n + dt (v^{n+1/2} + XSPH)`; walls move;
 //! 9. failure pass (if the criterion is active): irreversible mode change;
@@ -52,6 +53,7 @@ use rayon::prelude::*;
 
 mod builder;
 mod diagnostics;
+mod dummy;
 mod pairs;
 mod passes;
 mod persist;
@@ -148,6 +150,8 @@ pub struct Simulation<
     grad: Vec<Vector>,
     wslot: Vec<f64>,
     geometry: Vec<WallGeometry>,
+    /// Dummy-lattice walls' state (empty unless a wall is a dummy wall).
+    dum: dummy::Dummies,
     /// Accumulated wall time per pass, when profiling is on.
     profile: Option<PassTimes>,
     /// Verlet skin \[m\] and the positions at the last neighbour build.
@@ -290,11 +294,18 @@ where
         self.update_neighbours();
         clock.lap(&mut self.profile, |p| &mut p.neighbours);
         self.kernel_pass();
+        if self.dum.active() {
+            self.locate_dummies();
+            self.dummy_velocities(false);
+        }
         clock.lap(&mut self.profile, |p| &mut p.kernel);
         if self.corrected_momentum {
             self.pass_correction();
         }
         self.pass_particles(t);
+        if self.dum.active() {
+            self.dummy_stresses();
+        }
         clock.lap(&mut self.profile, |p| &mut p.particles);
         self.pass_momentum(t);
         self.update_reactions();
@@ -307,11 +318,17 @@ where
         self.kick(kick);
         self.apply_constraints(t + 0.5 * dt);
         if X::ENERGY {
+            if self.dum.active() {
+                self.dummy_velocities(true);
+            }
             self.pass_energy(kick);
         }
         clock.lap(&mut self.profile, |p| &mut p.kick_and_energy);
         // Rates of ρ and S from v^{n+1/2} on the x^n neighbourhood; drift.
         self.set_geometry(t + 0.5 * dt);
+        if self.dum.active() {
+            self.dummy_velocities(true);
+        }
         self.pass_gradient();
         clock.lap(&mut self.profile, |p| &mut p.gradient);
         self.drift(dt);

@@ -1,5 +1,5 @@
 //! One row's pair sums: the neighbours of particle i, then the mirror ghosts of {i} ∪ N(i)
-//! behind each wall.
+//! behind each mirror wall, then the dummies of each dummy wall (`dummy.rs`).
 
 use super::Simulation;
 use crate::boundary::WallGeometry;
@@ -25,7 +25,7 @@ fn for_each_ghost<G: FnMut(usize, usize, Vector, f64)>(
     let xi = x[i];
     for (w, wall) in walls.iter().enumerate() {
         let di = wall.distance(xi);
-        if di >= support {
+        if wall.dummy || di >= support {
             continue;
         }
         for j in std::iter::once(i).chain(row.iter().map(|&j| j as usize)) {
@@ -41,6 +41,17 @@ fn for_each_ghost<G: FnMut(usize, usize, Vector, f64)>(
             }
         }
     }
+}
+
+/// The partner of particle i in a pair.
+#[derive(Copy, Clone, Debug)]
+pub(super) enum Partner {
+    /// Real particle j.
+    Real(usize),
+    /// The mirror ghost of real particle j behind wall w: `Ghost(w, j)`.
+    Ghost(usize, usize),
+    /// Dummy d of wall w: `Dummy(w, d)`.
+    Dummy(usize, usize),
 }
 
 /// `B = M⁻¹` of the Bonet–Lok moment matrix `M = Σ_j V_j ∇_iW_ij ⊗ (x_j − x_i)` over `count`
@@ -164,6 +175,13 @@ where
                 add(x_ig, v[i] - vg, g, mass[j], rho[j]);
             });
         }
+        if self.dum.active() {
+            let (m, l, c, n) = self.dummy_gradient_sums::<MASKS>(i);
+            mom += m;
+            lraw += l;
+            craw += c;
+            count += n;
+        }
         let b = if REUSE {
             self.de.correction[i]
         } else if self.correction {
@@ -179,6 +197,27 @@ where
 
     /// Row i of the correction pass: `B_i` exactly as [`Self::row_gradient`] forms it (masked
     /// gradients, mirror ghosts included), for the corrected momentum.
+    /// The dummies' parts of [`Self::row_gradient_of`]'s sums `(Σ V ∇W ⊗ (−x_id),
+    /// −Σ V v_id ⊗ ∇W, Σ m v_id ⊗ ∇W, non-zero gradients)`, out of line so the rows of a run
+    /// without dummy walls keep their inlined loop.
+    #[inline(never)]
+    fn dummy_gradient_sums<const MASKS: bool>(&self, i: usize) -> (Matrix, Matrix, Matrix, usize) {
+        let vi = self.st.velocity[i];
+        let (mut mom, mut lraw, mut craw, mut count) =
+            (Matrix::ZERO, Matrix::ZERO, Matrix::ZERO, 0);
+        self.for_each_dummy(i, |_, d, x_id, r| {
+            let f = if MASKS { self.dummy_factor(i, d) } else { 1.0 };
+            let g = self.kernel.grad(x_id, r, self.h) * f;
+            let (m_d, vol) = (self.dummy_mass(d), self.dx * self.dx);
+            let vg = outer(vi - self.dum.vel_new[d], g);
+            mom += outer(g, -x_id) * vol;
+            count += usize::from(g != Vector::ZERO);
+            lraw -= vg * vol;
+            craw += vg * m_d;
+        });
+        (mom, lraw, craw, count)
+    }
+
     #[inline]
     pub(super) fn row_correction(&self, i: usize) -> Matrix {
         if self.row_masks(i) {
@@ -209,6 +248,16 @@ where
                 let f = if MASKS { self.pair_factor(i, j) } else { 1.0 };
                 let g = self.kernel.grad(x_ig, r, self.h) * f;
                 add(x_ig, g, mass[j] / rho[j]);
+            });
+        }
+        if self.dum.active() {
+            self.for_each_dummy(i, |_, d, x_id, r| {
+                let f = if MASKS { self.dummy_factor(i, d) } else { 1.0 };
+                add(
+                    x_id,
+                    self.kernel.grad(x_id, r, self.h) * f,
+                    self.dx * self.dx,
+                );
             });
         }
         correction_of(mom, count)
@@ -307,6 +356,17 @@ where
         }
     }
 
+    /// W(r) × the pair factor m for a ghost or a dummy (whose W is not stored per slot), where
+    /// an effect needs W; 0 otherwise.
+    #[inline(always)]
+    fn w_on_the_fly(&self, r: f64, m: f64) -> f64 {
+        if X::NEEDS_W {
+            self.kernel.w(r, self.h) * m
+        } else {
+            0.0
+        }
+    }
+
     /// Visit every interacting pair of row i — its neighbours, then the mirror ghosts — with the
     /// pair's total contribution to dv_i/dt:
     ///
@@ -320,9 +380,9 @@ where
     /// `m_j (P_i B_i + P_j B_j)·∇_iW_ij`, still antisymmetric: the particle pass stores
     /// `P_i B_i` in place of P_i, so this loop is unchanged (a ghost's `R P_j B_j R` is the
     /// product of its mirrored P and B, R² = I). `vel` are the velocities
-    /// the effects see. `f(j, wall, acc)` gets `wall = Some(w)` for a ghost of j behind wall w.
+    /// the effects see (the dummies' are those of the force evaluation). `f(partner, acc)`.
     #[inline(always)]
-    pub(super) fn for_each_pair<G: FnMut(usize, Option<usize>, &PairAcc)>(
+    pub(super) fn for_each_pair<G: FnMut(Partner, &PairAcc)>(
         &self,
         i: usize,
         vel: &[Vector],
@@ -337,7 +397,7 @@ where
     }
 
     #[inline(always)]
-    fn pairs_of<const MASKS: bool, G: FnMut(usize, Option<usize>, &PairAcc)>(
+    fn pairs_of<const MASKS: bool, G: FnMut(Partner, &PairAcc)>(
         &self,
         i: usize,
         vel: &[Vector],
@@ -362,8 +422,7 @@ where
             let g = g * m;
             let mut acc = PairAcc {
                 accel: (pi + pm[j]) * g * mass[j],
-                xsph: Vector::ZERO,
-                mu: 0.0,
+                ..PairAcc::default()
             };
             if pairs {
                 let x_ij = x[i] - x[j];
@@ -383,7 +442,7 @@ where
                 );
                 self.effects.pair(&ctx, &si, &self.scratch(j), &mut acc);
             }
-            f(j, None, &acc);
+            f(Partner::Real(j), &acc);
         }
         if self.geometry.is_empty() {
             return;
@@ -399,21 +458,68 @@ where
             let g = self.kernel.grad(x_ig, r, self.h) * m;
             let mut acc = PairAcc {
                 accel: (pi + refl * pm[j] * refl) * g * mass[j],
-                xsph: Vector::ZERO,
-                mu: 0.0,
+                ..PairAcc::default()
             };
             if pairs {
-                let wk = if X::NEEDS_W {
-                    self.kernel.w(r, self.h) * m
-                } else {
-                    0.0
-                };
+                let wk = self.w_on_the_fly(r, m);
                 let v_ij = vel[i] - wall.ghost_velocity(vel[j]);
                 let ctx = self.pair_ctx((i, j), (x_ig, r), v_ij, g, wk, m, true);
                 let sj = self.effects.mirror_scratch(&self.scratch(j), n);
                 self.effects.pair(&ctx, &si, &sj, &mut acc);
             }
-            f(j, Some(w), &acc);
+            f(Partner::Ghost(w, j), &acc);
+        });
+        if self.dum.active() {
+            self.dummy_pairs_of::<MASKS, G>(i, vel, (pairs, masked), &mut f);
+        }
+    }
+
+    /// The dummies' pairs of [`Self::pairs_of`], out of line so the rows of a run without
+    /// dummy walls keep their inlined loop.
+    #[inline(never)]
+    fn dummy_pairs_of<const MASKS: bool, G: FnMut(Partner, &PairAcc)>(
+        &self,
+        i: usize,
+        vel: &[Vector],
+        (pairs, masked): (bool, bool),
+        f: &mut G,
+    ) {
+        let pi = self.de.pmat[i];
+        let si = self.scratch(i);
+        self.for_each_dummy(i, |w, d, x_id, r| {
+            let m = if MASKS { self.dummy_factor(i, d) } else { 1.0 };
+            if MASKS && m == 0.0 && !masked {
+                return;
+            }
+            let g = self.kernel.grad(x_id, r, self.h) * m;
+            let m_d = self.dummy_mass(d);
+            let mut acc = PairAcc {
+                accel: (pi + self.dum.pm[d]) * g * m_d,
+                ..PairAcc::default()
+            };
+            if pairs {
+                let wk = self.w_on_the_fly(r, m);
+                let near = self.dum.near[d] as usize;
+                let ctx = PairCtx {
+                    j: near,
+                    m_j: m_d,
+                    rho_j: self.dum.rho[d],
+                    ..self.pair_ctx(
+                        (i, near),
+                        (x_id, r),
+                        vel[i] - self.dum.vel[d],
+                        g,
+                        wk,
+                        m,
+                        true,
+                    )
+                };
+                let sj = self
+                    .effects
+                    .mirror_scratch(&self.scratch(near), self.geometry[w].normal);
+                self.effects.pair(&ctx, &si, &sj, &mut acc);
+            }
+            f(Partner::Dummy(w, d), &acc);
         });
     }
 
@@ -431,7 +537,7 @@ where
         let mut xs = Vector::ZERO;
         let mut mu = 0.0f64;
         let m_i = self.de.mass[i];
-        self.for_each_pair(i, &self.st.velocity, |_, wall, acc| {
+        self.for_each_pair(i, &self.st.velocity, |p, acc| {
             a += acc.accel;
             if X::XSPH {
                 xs += acc.xsph;
@@ -439,7 +545,7 @@ where
             if X::SIGNAL {
                 mu = mu.max(acc.mu);
             }
-            if let Some(w) = wall {
+            if let Partner::Ghost(w, _) | Partner::Dummy(w, _) = p {
                 wall_force[w] += acc.accel * m_i;
             }
         });

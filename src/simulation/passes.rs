@@ -1,5 +1,6 @@
 //! The passes of one step, in the order [`Simulation::step`] calls them (see `mod.rs`).
 
+use super::pairs::Partner;
 use super::{CHUNK, Simulation, TimeStep, chunks};
 use crate::coupling::Coupling;
 use crate::damage::Softening;
@@ -334,13 +335,14 @@ where
                 let vbar = |j: usize| 0.5 * (v_old[j] + v_new[j]);
                 let vi = vbar(i);
                 let mut de = 0.0;
-                this.for_each_pair(i, v_old, |j, wall, acc| {
-                    let vj = match wall {
-                        None => vbar(j),
-                        Some(w) => {
+                this.for_each_pair(i, v_old, |p, acc| {
+                    let vj = match p {
+                        Partner::Real(j) => vbar(j),
+                        Partner::Ghost(w, j) => {
                             let g = &this.geometry[w];
                             0.5 * (g.ghost_velocity(v_old[j]) + g.ghost_velocity(v_new[j]))
                         }
+                        Partner::Dummy(_, d) => 0.5 * (this.dum.vel[d] + this.dum.vel_new[d]),
                     };
                     de -= 0.5 * (vi - vj).dot(acc.accel);
                 });

@@ -4,7 +4,7 @@ use crate::common;
 use iksph::loading::compression_platens;
 use iksph::prelude::*;
 
-fn run(threads: usize) -> (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector) {
+fn run(threads: usize, model: WallModel) -> (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -17,8 +17,8 @@ fn run(threads: usize) -> (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector) {
         let [b, t] = compression_platens(&s, 1.0, 0.0).unwrap();
         let mut sim = Simulation::builder(s)
             .material(Material::elastic(common::rock()))
-            .wall(b)
-            .wall(t)
+            .wall(b.with_model(model))
+            .wall(t.with_model(model))
             .gradient_correction(true)
             .effects((
                 ArtificialViscosity::new(1.0, 1.0).unwrap(),
@@ -39,8 +39,15 @@ fn run(threads: usize) -> (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector) {
 
 #[test]
 fn one_and_two_threads_give_identical_bits() {
-    let a = run(1);
-    let b = run(2);
+    for model in [WallModel::Mirror, WallModel::Dummy] {
+        same_bits(run(1, model), run(2, model));
+    }
+}
+
+fn same_bits(
+    a: (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector),
+    b: (Vec<Vector>, Vec<Vector>, Vec<Stress>, Vector),
+) {
     let bits = |v: &[Vector]| {
         v.iter()
             .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
@@ -109,7 +116,9 @@ fn morton_order_changes_results_only_by_round_off() {
 /// A fracturing, energy-conserving simulation with a moving platen (every kind of state a
 /// checkpoint must carry: failure modes and times, crack-band softening, specific energy, wall
 /// displacement).
-fn fracturing() -> Simulation<
+fn fracturing(
+    model: WallModel,
+) -> Simulation<
     CubicSpline,
     MieGruneisen,
     MohrCoulomb,
@@ -132,8 +141,8 @@ fn fracturing() -> Simulation<
         .coupling(PairMask)
         // A crack band: the softening records and damage are checkpointed too.
         .crack_band(CrackBand::new(1e-3, common::rock().youngs_modulus(), 2.0).unwrap())
-        .wall(b)
-        .wall(t)
+        .wall(b.with_model(model))
+        .wall(t.with_model(model))
         .effects((
             ArtificialViscosity::new(1.0, 1.0).unwrap(),
             EnergyEquation,
@@ -147,7 +156,13 @@ fn fracturing() -> Simulation<
 /// state as the uninterrupted run (and the Verlet list is rebuilt with the same pair order).
 #[test]
 fn a_restored_simulation_steps_to_the_same_bits() {
-    let mut a = fracturing();
+    for model in [WallModel::Mirror, WallModel::Dummy] {
+        restored_steps_to_the_same_bits(model);
+    }
+}
+
+fn restored_steps_to_the_same_bits(model: WallModel) {
+    let mut a = fracturing(model);
     a.run_steps(150).unwrap();
     let mut e = iksph::checkpoint::Encoder::default();
     a.save_state(&mut e).unwrap();
@@ -160,7 +175,7 @@ fn a_restored_simulation_steps_to_the_same_bits() {
         a.damage().unwrap().iter().any(|&d| d > 0.0 && d < 1.0),
         "the test must cover softening"
     );
-    let mut b = fracturing();
+    let mut b = fracturing(model);
     let mut d = iksph::checkpoint::Decoder::new(e.as_bytes());
     b.restore_state(&mut d).unwrap();
     d.finish().unwrap();
@@ -186,7 +201,7 @@ fn a_mismatched_state_is_refused_and_changes_nothing() {
     .unwrap();
     let mut e = iksph::checkpoint::Encoder::default();
     other.save_state(&mut e).unwrap();
-    let mut b = fracturing();
+    let mut b = fracturing(WallModel::Mirror);
     b.run_steps(5).unwrap();
     let before = b.state_digest();
     let err = b

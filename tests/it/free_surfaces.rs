@@ -3,7 +3,9 @@
 //! `cargo run --release --example free_surfaces -- --study`, docs/validation.md).
 
 use crate::common;
-use iksph::accuracy::{Hole, HolePacking, Knobs, plane_strain_modulus};
+use iksph::accuracy::{
+    Hole, HolePacking, Knobs, plane_strain_modulus, plane_strain_modulus_rotated, rotated_lattice,
+};
 use iksph::prelude::*;
 
 fn hole(corrected_momentum: bool, correction: bool, k0: f64) -> iksph::accuracy::HoleOutcome {
@@ -109,4 +111,83 @@ fn corrected_momentum_gives_the_block_modulus() {
         "modulus error {:+.4}",
         o.value / o.reference - 1.0
     );
+}
+
+/// Dummy-wall platens on an aligned block (where the mirror wall is exact) read the mirror
+/// wall's modulus within 2 % at 2.5 mm (measured −0.7 %): the dummy lattice sits where the
+/// ghosts would, and the interpolated state is the mirrored one to the interpolation's error.
+#[test]
+fn dummy_walls_match_mirror_walls_on_an_aligned_block() {
+    let mirror = plane_strain_modulus(&Knobs::at(2.5e-3)).unwrap();
+    let dummy = plane_strain_modulus(&Knobs {
+        wall_model: WallModel::Dummy,
+        ..Knobs::at(2.5e-3)
+    })
+    .unwrap();
+    let d = dummy.value / mirror.value - 1.0;
+    println!("aligned block at 2.5 mm: mirror {mirror:?}, dummy {dummy:?} ({d:+.4})");
+    assert!(d.abs() < 0.02, "dummy vs mirror {d:+.4}");
+}
+
+/// A block whose faces are not lattice rows (a square lattice rotated by 15°, 30° and 45°,
+/// Voronoi areas, platens on the block's faces) between dummy-wall platens reads the aligned
+/// block's modulus within 20 % at 1.25 mm (measured −14.3 / −12.3 / −8.5 %; the target
+/// is 3 %, missed: docs/validation.md), less than half the mirror walls' error (−50.7 % at 30°).
+#[test]
+fn dummy_walls_carry_a_rotated_block() {
+    let k = |wall_model| Knobs {
+        wall_model,
+        ..Knobs::at(1.25e-3)
+    };
+    let e0 = plane_strain_modulus(&k(WallModel::Dummy)).unwrap().value;
+    let mut d30 = 0.0;
+    for angle in [15.0, 30.0, 45.0] {
+        let e = plane_strain_modulus_rotated(&k(WallModel::Dummy), angle)
+            .unwrap()
+            .value;
+        let d = e / e0 - 1.0;
+        println!("rotated {angle}° at 1.25 mm, dummy walls: {d:+.4}");
+        assert!(d.abs() < 0.2, "{angle}°: {d:+.4}");
+        if angle == 30.0 {
+            d30 = d;
+        }
+    }
+    let m0 = plane_strain_modulus(&k(WallModel::Mirror)).unwrap().value;
+    let m = plane_strain_modulus_rotated(&k(WallModel::Mirror), 30.0)
+        .unwrap()
+        .value;
+    let m30 = m / m0 - 1.0;
+    println!("rotated 30° at 1.25 mm, mirror walls: {m30:+.4}");
+    assert!(
+        d30.abs() < 0.5 * m30.abs(),
+        "dummy {d30:+.4} vs mirror {m30:+.4}"
+    );
+}
+
+/// The Voronoi areas of a rotated lattice tile the box (total = box area to round-off, every
+/// cell positive and at most a few Δx²); on the aligned lattice every cell is Δx²; a particle
+/// outside the box is refused by name.
+#[test]
+fn voronoi_areas_tile_the_box() {
+    let (w, h, dx) = (0.025, 0.02, 1.25e-3);
+    for angle in [0.0, 17.0, 30.0, 45.0] {
+        let s = Specimen::from_positions(rotated_lattice(w, h, dx, angle), dx)
+            .unwrap()
+            .with_voronoi_areas(Vector::ZERO, Vector::new(w, h))
+            .unwrap();
+        let a = s.areas();
+        let total: f64 = a.iter().sum();
+        println!("{angle}°: {} particles, area {total:.6e}", a.len());
+        assert!((total / (w * h) - 1.0).abs() < 1e-9, "{angle}°: {total:e}");
+        assert!(a.iter().all(|&c| c > 0.0 && c < 4.0 * dx * dx), "{angle}°");
+        if angle == 0.0 {
+            assert!(a.iter().all(|&c| (c / (dx * dx) - 1.0).abs() < 1e-9));
+        }
+    }
+    let err = Specimen::from_positions(vec![Vector::new(0.01, 0.01), Vector::new(0.03, 0.01)], dx)
+        .unwrap()
+        .with_voronoi_areas(Vector::ZERO, Vector::new(w, h))
+        .unwrap_err();
+    assert!(err.to_string().contains("position"), "{err}");
+    assert!(err.to_string().contains("= 1"), "{err}");
 }

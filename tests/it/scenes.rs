@@ -224,13 +224,10 @@ fn jointed_slope_scene_equals_the_library() {
     assert_eq!(outcome.state_digest, sim.state_digest());
 }
 
-#[test]
-fn elastic_compression_scene_measures_the_plane_strain_modulus() {
-    // The elastic example's set-up; at 2 mm spacing (the gradient correction on) the modulus
-    // from the curve after the ramp is within 6 % of 17.34 GPa.
-    let (s, text) = coarse("elastic_compression", 1.25e-3, u64::MAX);
+/// Run an elastic scene; the modulus from its curve after the first 20 % of its time.
+fn scene_modulus(s: &Scene, text: &str) -> (f64, iksph::scene::RunOutcome) {
     let dir = tempfile::tempdir().unwrap();
-    let outcome = run_scene(&s, &text, dir.path());
+    let outcome = run_scene(s, text, dir.path());
     let t_end = s.time.end_time_s.unwrap();
     let pts: Vec<(f64, f64)> = outcome
         .record
@@ -239,13 +236,42 @@ fn elastic_compression_scene_measures_the_plane_strain_modulus() {
         .filter(|p| p.time > 0.2 * t_end)
         .map(|p| (p.strain, p.stress))
         .collect();
-    let e = iksph::loading::least_squares_slope(&pts);
+    (iksph::loading::least_squares_slope(&pts), outcome)
+}
+
+#[test]
+fn elastic_compression_scene_measures_the_plane_strain_modulus() {
+    // The elastic example's set-up; at 2 mm spacing (the gradient correction on) the modulus
+    // from the curve after the ramp is within 6 % of 17.34 GPa.
+    let (s, text) = coarse("elastic_compression", 1.25e-3, u64::MAX);
+    let (e, outcome) = scene_modulus(&s, &text);
     let reference = iksph::paper::paper_rock().plane_strain_modulus();
     assert!(
         (e / reference - 1.0).abs() < 0.06,
         "modulus {e:.4e} vs {reference:.4e}"
     );
-    assert!(outcome.record.samples.last().unwrap().time >= t_end);
+    assert!(outcome.record.samples.last().unwrap().time >= s.time.end_time_s.unwrap());
+}
+
+/// `[platens] wall = "dummy"` reaches the library's dummy walls: the elastic scene at 2.5 mm
+/// reads the modulus of the mirror-wall run within 2 % (the aligned block, where both are
+/// right), and the scene file round-trips the field.
+#[test]
+fn dummy_wall_platens_from_a_scene() {
+    let modulus = |s: &Scene, text: &str| scene_modulus(s, text).0;
+    let (s, text) = coarse("elastic_compression", 2.5e-3, u64::MAX);
+    let mirror = modulus(&s, &text);
+    let mut d = s.clone();
+    d.platens.as_mut().unwrap().wall = iksph::boundary::WallModel::Dummy;
+    let text = d.to_toml();
+    assert!(text.contains("wall = \"dummy\""), "{text}");
+    assert_eq!(Scene::parse(&text, "dummy.toml").unwrap(), d);
+    let dummy = modulus(&d, &text);
+    println!("elastic scene at 2.5 mm: mirror {mirror:.4e}, dummy {dummy:.4e}");
+    assert!(
+        (dummy / mirror - 1.0).abs() < 0.02,
+        "{dummy:e} vs {mirror:e}"
+    );
 }
 
 /// `iksph check`'s step estimate follows the platens' velocity ramp: with a ramp longer than
