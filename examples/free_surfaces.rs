@@ -10,13 +10,15 @@
 //! `corrected-momentum`): Kirsch at 20 particles across the radius (ring packing, K0 = 0),
 //! the plate at H/Δx = 10, a lattice rotated by 30° (its particles given their Voronoi cells in
 //! the block, between platens of `--wall`, default `dummy`). `--study` first prints every
-//! treatment, packing, far field, resolution and wall model (≈ 12 min on 2 cores); `--quick`
-//! halves the resolutions.
+//! treatment, packing, far field, resolution and wall model, and where specimen (1) on a rotated
+//! lattice first fails (contact or flaw; Δx 1 mm) (≈ 15 min on 2 cores); `--quick` halves the
+//! resolutions.
 //!
 //! Run: `cargo run --release --example free_surfaces [-- --study] [--quick]`
 use clap::Parser;
 use iksph::accuracy::{
-    Hole, HolePacking, Knobs, plane_strain_modulus, plane_strain_modulus_rotated, plate_period,
+    Hole, HolePacking, Knobs, first_failures, plane_strain_modulus, plane_strain_modulus_rotated,
+    plate_period,
 };
 use iksph::boundary::WallModel;
 
@@ -144,6 +146,45 @@ fn main() -> iksph::Result<()> {
                         pct(e / e0 - 1.0)
                     );
                 }
+            }
+        }
+        println!();
+        println!(
+            "| walls | specimen (1) lattice | first failure | first at a contact | first inside | vs aligned first failure |"
+        );
+        println!("|---|---|---|---|---|---|");
+        let mpa = |o: Option<iksph::accuracy::Onset>| {
+            o.map_or("none".to_string(), |(s, p)| {
+                format!(
+                    "{:.2} MPa at ({:.1}, {:.1}) mm",
+                    s / 1e6,
+                    p.x * 1e3,
+                    p.y * 1e3
+                )
+            })
+        };
+        for model in [WallModel::Mirror, WallModel::Dummy] {
+            let k = Knobs {
+                wall_model: model,
+                ..Knobs::at(1e-3 * q)
+            };
+            let aligned = first_failures(&k, 0.0)?;
+            let a0 = aligned.first.map_or(f64::NAN, |o| o.0);
+            for angle in [0.0, 15.0, 30.0, 45.0] {
+                let o = if angle == 0.0 {
+                    aligned
+                } else {
+                    first_failures(&k, angle)?
+                };
+                let ratio = o
+                    .contact
+                    .map_or("–".to_string(), |c| format!("{:.0} %", 100.0 * c.0 / a0));
+                println!(
+                    "| {model:?} | {angle}° | {} | {} | {} | {ratio} |",
+                    mpa(o.first),
+                    mpa(o.contact),
+                    mpa(o.inner),
+                );
             }
         }
         println!();

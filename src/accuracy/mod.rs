@@ -12,12 +12,13 @@
 //! | [`Hole::run`] (issue 15): a circular hole in a uniform far field, elastic | Kirsch (1898): σ_θθ, σ_rr, σ_rθ | Δx (a/Δx), packing, correction, corrected momentum |
 //! | [`brazilian`] (C5): the flattened disc to its peak | σ_t π D/(2 · Hondros factor) | Δx, platen speed, coupling |
 //! | [`NotchedBar::run`] (issue 16): a notched bar pulled apart | G_f per unit ligament | Δx, the crack band (G_f, h_b) |
+//! | [`first_failures`] (issue 15): specimen (1) on a rotated lattice between platens | the aligned specimen's first failure, none at the contacts | Δx, angle, wall model, correction |
 
 use crate::boundary::{Slip, Wall, WallModel};
 use crate::coupling::{Coupling, CouplingKind, PairMask, RowMask, StressDegradation};
 use crate::effects::{ArtificialStress, ArtificialViscosity, PrescribedVelocity, Xsph};
 use crate::error::Result;
-use crate::kernel::{CubicSpline, Kernel, WendlandC2};
+use crate::kernel::Kernel;
 use crate::loading::{
     LoadingOptions, Record, axial_stress_strain, least_squares_slope, platens_between,
 };
@@ -32,6 +33,7 @@ use std::time::Instant;
 mod bar;
 mod hole;
 pub use bar::{BarOutcome, NotchedBar};
+pub use contacts::{FirstFailures, Onset, first_failures};
 pub use hole::{Hole, HoleOutcome, HolePacking, kirsch_displacement, kirsch_stress};
 
 /// Kernel choice.
@@ -153,11 +155,16 @@ fn builder<K: Kernel>(
 macro_rules! with_kernel {
     ($k:expr, $f:ident($($arg:expr),*)) => {
         match $k.kernel {
-            KernelChoice::CubicSpline => $f(CubicSpline, $($arg),*),
-            KernelChoice::WendlandC2 => $f(WendlandC2, $($arg),*),
+            $crate::accuracy::KernelChoice::CubicSpline => {
+                $f($crate::kernel::CubicSpline, $($arg),*)
+            }
+            $crate::accuracy::KernelChoice::WendlandC2 => $f($crate::kernel::WendlandC2, $($arg),*),
         }
     };
 }
+
+// After the macro, which it uses.
+mod contacts;
 
 /// C1: speed of a Gaussian velocity pulse (σ = 16 mm, 0.1 m/s) along a 0.3 × 0.01 m strip
 /// between free-slip walls (plane strain, laterally confined: the P-wave speed), from the

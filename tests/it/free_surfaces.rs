@@ -4,7 +4,8 @@
 
 use crate::common;
 use iksph::accuracy::{
-    Hole, HolePacking, Knobs, plane_strain_modulus, plane_strain_modulus_rotated, rotated_lattice,
+    Hole, HolePacking, Knobs, first_failures, plane_strain_modulus, plane_strain_modulus_rotated,
+    rotated_lattice,
 };
 use iksph::prelude::*;
 
@@ -190,4 +191,37 @@ fn voronoi_areas_tile_the_box() {
         .unwrap_err();
     assert!(err.to_string().contains("position"), "{err}");
     assert!(err.to_string().contains("= 1"), "{err}");
+}
+
+/// Specimen (1) at 2 mm between dummy-wall platens: on the aligned lattice nothing fails at a
+/// contact before the peak; with the lattice rotated by 30° the first contact failure comes at
+/// more than twice the mirror walls' load (measured 1.40 against 0.50 MPa; the aligned
+/// specimen's first failure, at the flaw tip, 1.84 MPa: the 90 % is missed at this
+/// resolution, met at 1 mm, docs/validation.md).
+#[test]
+fn dummy_walls_delay_contact_failure_on_a_rotated_specimen() {
+    let k = |wall_model| Knobs {
+        wall_model,
+        ..Knobs::at(2e-3)
+    };
+    let aligned = first_failures(&k(WallModel::Dummy), 0.0).unwrap();
+    println!("aligned, dummy walls: {aligned:?}");
+    assert!(aligned.contact.is_none(), "{aligned:?}");
+    let tip = aligned
+        .inner
+        .expect("the aligned specimen fails at its flaw")
+        .1;
+    let flaw = iksph::paper::Compression::single_flaw(2e-3).fissures[0];
+    let near_tip = (tip - flaw.a).length().min((tip - flaw.b).length());
+    assert!(
+        near_tip < 3.0 * 2e-3,
+        "first failure {tip:?}, {near_tip:e} m from a tip"
+    );
+    let contact = |wall| {
+        let f = first_failures(&k(wall), 30.0).unwrap();
+        println!("30°, {wall:?} walls: {f:?}");
+        f.contact.expect("a rotated specimen fails at a contact").0
+    };
+    let (dummy, mirror) = (contact(WallModel::Dummy), contact(WallModel::Mirror));
+    assert!(dummy > 2.0 * mirror, "dummy {dummy:e} vs mirror {mirror:e}");
 }
