@@ -9,7 +9,8 @@
 //! The last four lines are the comparison, for `--treatment` (default
 //! `corrected-momentum`): Kirsch at 20 particles across the radius (ring packing, K0 = 0),
 //! the plate at H/Δx = 10, a lattice rotated by 30° (its particles given their Voronoi cells in
-//! the block, between platens of `--wall`, default `dummy`). `--study` first prints every
+//! the block, between platens of `--wall`, default `dummy`, with the hourglass control
+//! `--hourglass`, default α = 5). `--study` first prints every
 //! treatment, packing, far field, resolution and wall model, and where specimen (1) on a rotated
 //! lattice first fails (contact or flaw; Δx 1 mm) (≈ 15 min on 2 cores); `--quick` halves the
 //! resolutions.
@@ -31,6 +32,9 @@ struct Flags {
     /// Platens of the rotated block: mirror | dummy.
     #[arg(long, default_value = "dummy")]
     wall: String,
+    /// Hourglass coefficient α of the block runs (`Builder::hourglass_control`; 0: off).
+    #[arg(long, default_value_t = 5.0)]
+    hourglass: f64,
     /// Print the whole study first.
     #[arg(long)]
     study: bool,
@@ -133,16 +137,21 @@ fn main() -> iksph::Result<()> {
                     pct(p.value / p.reference - 1.0)
                 );
             }
-            for model in [WallModel::Mirror, WallModel::Dummy] {
+            for (model, hourglass) in [
+                (WallModel::Mirror, 0.0),
+                (WallModel::Dummy, 0.0),
+                (WallModel::Dummy, f.hourglass),
+            ] {
                 let k = Knobs {
                     wall_model: model,
+                    hourglass,
                     ..treat(Knobs::at(1.25e-3 * q), t)
                 };
                 let e0 = plane_strain_modulus(&k)?.value;
                 for angle in [15.0, 30.0, 45.0] {
                     let e = plane_strain_modulus_rotated(&k, angle)?.value;
                     println!(
-                        "| {t} | | | {model:?} | {angle}° | {} % |",
+                        "| {t} | | | {model:?}, hourglass {hourglass} | {angle}° | {} % |",
                         pct(e / e0 - 1.0)
                     );
                 }
@@ -194,6 +203,7 @@ fn main() -> iksph::Result<()> {
     let p = plate_period(&treat(Knobs::at(0.02 / (10.0 / q)), t))?;
     let k = Knobs {
         wall_model: wall,
+        hourglass: f.hourglass,
         ..treat(Knobs::at(1.25e-3 * q), t)
     };
     let e0 = plane_strain_modulus(&k)?.value;

@@ -81,6 +81,7 @@ fn steps_after_the_first_allocate_nothing() {
         .material(Material::elastic(test.rock).with_failure(test.strength))
         .wall(b.with_model(WallModel::Dummy))
         .wall(t.with_model(WallModel::Dummy))
+        .hourglass_control(5.0)
         .effects((ArtificialViscosity::new(0.3, 0.3).unwrap(),))
         .build()
         .unwrap();

@@ -38,7 +38,7 @@ pub struct FirstFailures {
 /// between platens of `k.wall_model` on the box's faces y = 0 and y = H. Loaded until a
 /// failure has been seen both at a contact and inside, or the strain reaches 1.2·10⁻³, or,
 /// after a failure, the stress falls below 60 % of its peak. `k.h_over_dx`, `k.correction` and
-/// `k.corrected_momentum` apply; the kernel is `k.kernel`.
+/// `k.corrected_momentum` and `k.hourglass` apply; the kernel is `k.kernel`.
 pub fn first_failures(k: &Knobs, angle_deg: f64) -> Result<FirstFailures> {
     with_kernel!(k, first_failures_with(k, angle_deg))
 }
@@ -65,6 +65,7 @@ fn first_failures_with<K: Kernel>(kernel: K, k: &Knobs, angle_deg: f64) -> Resul
         .smoothing_ratio(k.h_over_dx)
         .gradient_correction(k.correction)
         .corrected_momentum(k.corrected_momentum)
+        .hourglass_control(k.hourglass)
         .wall(b.with_model(k.wall_model))
         .wall(t.with_model(k.wall_model))
         .effects((

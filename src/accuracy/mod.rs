@@ -66,6 +66,8 @@ pub struct Knobs {
     pub coupling: CouplingKind,
     /// How the platens and walls appear in the pair sums (problems with walls).
     pub wall_model: WallModel,
+    /// Hourglass coefficient α ([`crate::Builder::hourglass_control`]; 0: off).
+    pub hourglass: f64,
 }
 
 impl Knobs {
@@ -82,6 +84,7 @@ impl Knobs {
             rate: 1.0,
             coupling: CouplingKind::StressDegradation,
             wall_model: WallModel::Mirror,
+            hourglass: 0.0,
         }
     }
 }
@@ -148,6 +151,7 @@ fn builder<K: Kernel>(
         .smoothing_ratio(k.h_over_dx)
         .gradient_correction(k.correction)
         .corrected_momentum(k.corrected_momentum)
+        .hourglass_control(k.hourglass)
         .time_step(TimeStep::Courant(k.courant))
 }
 

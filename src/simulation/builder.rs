@@ -42,6 +42,7 @@ struct Options {
     domain: Option<(Vector, Vector)>,
     skin_over_h: f64,
     clump: Option<f64>,
+    hourglass: f64,
 }
 
 impl Simulation {
@@ -69,6 +70,7 @@ impl Simulation {
                 domain: None,
                 skin_over_h: 0.1,
                 clump: None,
+                hourglass: 0.0,
             },
         }
     }
@@ -171,6 +173,28 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
         self.options.corrected_momentum = on;
         self
     }
+    /// Hourglass control with coefficient α ≥ 0 (default 0: off; issue 15). SPH's collocation
+    /// leaves displacement modes that no kernel gradient sees (at h = 1.2 Δx a displacement
+    /// alternating from row to row); a ragged contact or an irregular packing excites them and
+    /// they soften the body. Following Ganzenmüller (2015, Comput. Methods Appl. Mech. Eng. 286),
+    /// each particle's deformation gradient is smoothed from its intact neighbours against the
+    /// initial positions X,
+    /// `F_i = (Σ_j V_j x_ij ⊗ ∇W(X_ij)) (Σ_j V_j X_ij ⊗ ∇W(X_ij))⁻¹` (`x_ij = x_j − x_i`), and
+    /// every intact pair that was within the support at the start feels
+    /// `f_i = −½ α E V_i V_j W(|X_ij|) / |X_ij|² (δ_ij + δ_ji) x̂_ij` \[N/m\], with
+    /// `δ_ij = (F_i X_ij − x_ij)·x̂_ij` and δ_ji the same with F_j: zero for any affine motion,
+    /// antisymmetric (momentum is conserved), a spring against the non-affine part of the pair's
+    /// stretch. E is the material's Young's modulus (from G and the EOS's bulk modulus at ρ0:
+    /// `E = 9KG/(3K + G)`). Its work is not in the energy equation. A 25 mm block on a lattice
+    /// rotated by 15–45° reads the aligned modulus within 1.5 % at Δx 1.25 mm with α = 5 and
+    /// dummy-wall platens (−8 to −14 % without; docs/validation.md). It also stiffens fields
+    /// that are truly not affine: specimen (1) at Δx 2 mm first fails at its flaw tip at a 25 %
+    /// higher load with α = 5, hence off by default. Values outside [0, ∞) are refused at build
+    /// ([`Error::InvalidParameter`] naming `hourglass`).
+    pub fn hourglass_control(mut self, alpha: f64) -> Self {
+        self.options.hourglass = alpha;
+        self
+    }
     /// Nonlocal failure check (issue 16): the failure criterion sees the kernel average of the
     /// total stress over the intact neighbours instead of the particle's own,
     /// `σ̄_i = Σ_j V_j σ_j W_ij / Σ_j V_j W_ij` (j ∈ {i} ∪ N(i), intact, not across a cut; the
@@ -248,6 +272,7 @@ where
             2.0,
             "h/dx must be in [1, 2]",
         )?;
+        let hourglass = crate::error::non_negative("hourglass", o.hourglass)?;
         let mut walls = o.walls;
         for (k, w) in walls.iter_mut().enumerate() {
             w.validate(k)?;
@@ -286,6 +311,16 @@ where
             ),
             None => None,
         };
+        // α E per material, E = 9KG/(3K + G) with K = ρ0 c0² at the reference state.
+        let hourglass_e = materials
+            .iter()
+            .map(|m| {
+                let rho0 = m.eos.reference_density();
+                let c0 = m.eos.evaluate(rho0, 0.0).sound_speed;
+                let (k, g) = (rho0 * c0 * c0, m.shear_modulus);
+                hourglass * 9.0 * k * g / (3.0 * k + g)
+            })
+            .collect();
         let mut sim = Simulation {
             support: K::SUPPORT * h,
             w_ref: kernel.w(dx, h),
@@ -301,6 +336,8 @@ where
             correction: o.correction || o.corrected_momentum,
             corrected_momentum: o.corrected_momentum,
             nonlocal_failure: o.nonlocal_failure,
+            hourglass,
+            hourglass_e,
             crack_band: if F::ACTIVE { o.crack_band } else { None },
             domain,
             time: 0.0,
@@ -338,6 +375,9 @@ where
         }
         if sim.corrected_momentum {
             sim.de.correction = vec![Matrix::IDENTITY; sim.st.position.len()];
+        }
+        if sim.hourglass > 0.0 {
+            sim.de.deformation = vec![Matrix::IDENTITY; sim.st.position.len()];
         }
         sim.init_dummies();
         sim.start()
@@ -430,6 +470,7 @@ fn arrays<F: FailureCriterion, X: Effect>(
         },
         material,
         initial_position: position,
+        deformation: Vec::new(),
         pressure: vec![0.0; n],
         signal_speed: vec![0.0; n],
         velocity_gradient: vec![Matrix::ZERO; n],

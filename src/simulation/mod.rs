@@ -6,6 +6,7 @@
 //! 2. neighbour list at x^n, kernel gradients per slot (and W per slot when an effect needs it);
 //!    dummy walls: the dummies located, their densities and velocities interpolated;
 //!    with the corrected momentum ([`Builder::corrected_momentum`]): the Bonet–Lok matrices B_i;
+//!    with the hourglass control ([`Builder::hourglass_control`]): the deformation gradients F_i;
 //! 3. **particle pass**: EOS → p_i, signal speed c_i; P_i = σ_i/ρ_i² with σ = −pI + S; effect
 //!    `prepare`; then the dummies' stress terms;
 //! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts + dummies), XSPH,
@@ -134,6 +135,10 @@ pub struct Simulation<
     corrected_momentum: bool,
     /// The failure criterion sees the kernel-averaged stress.
     nonlocal_failure: bool,
+    /// Hourglass coefficient α (`Builder::hourglass_control`; 0: off).
+    hourglass: f64,
+    /// α E per material \[Pa\] (the hourglass stiffness).
+    hourglass_e: Vec<f64>,
     /// Tensile failure softens over a crack band (`Builder::crack_band`).
     crack_band: Option<crate::damage::CrackBand>,
     domain: (Vector, Vector),
@@ -196,6 +201,9 @@ struct Derived<S> {
     mass: Vec<f64>,
     material: Vec<u16>,
     initial_position: Vec<Vector>,
+    /// Smoothed deformation gradients F_i against the initial positions at x^n (empty unless
+    /// the hourglass control is on).
+    deformation: Vec<Matrix>,
     pressure: Vec<f64>,
     signal_speed: Vec<f64>,
     velocity_gradient: Vec<Matrix>,
@@ -301,6 +309,9 @@ where
         clock.lap(&mut self.profile, |p| &mut p.kernel);
         if self.corrected_momentum {
             self.pass_correction();
+        }
+        if self.hourglass > 0.0 {
+            self.pass_deformation();
         }
         self.pass_particles(t);
         if self.dum.active() {

@@ -356,6 +356,67 @@ where
         }
     }
 
+    /// The intact pairs of row i that were within the support at the start, with their
+    /// initial separation `X_ij = X_j − X_i` and its length (the hourglass control's pairs).
+    #[inline]
+    fn for_each_reference_pair<G: FnMut(usize, Vector, f64)>(&self, i: usize, mut f: G) {
+        let x0 = &self.de.initial_position;
+        for &j in &self.nl.indices[self.nl.range(i)] {
+            let j = j as usize;
+            if self.pair_factor(i, j) < 1.0 {
+                continue;
+            }
+            let xx = x0[j] - x0[i];
+            let r0 = xx.length();
+            if r0 > 0.0 && r0 < self.support {
+                f(j, xx, r0);
+            }
+        }
+    }
+
+    /// `F_i = (Σ_j V_j x_ij ⊗ ∇W(X_ij)) (Σ_j V_j X_ij ⊗ ∇W(X_ij))⁻¹` over the intact reference
+    /// pairs (`Builder::hourglass_control`); the identity where the second sum is singular.
+    pub(super) fn row_deformation(&self, i: usize) -> Matrix {
+        let x = &self.st.position;
+        let (mut a, mut b) = (Matrix::ZERO, Matrix::ZERO);
+        self.for_each_reference_pair(i, |j, xx, r0| {
+            let g = self.kernel.grad(-xx, r0, self.h);
+            let v = self.de.mass[j] / self.st.density[j];
+            a += outer(x[j] - x[i], g) * v;
+            b += outer(xx, g) * v;
+        });
+        let det = b.determinant();
+        if det.abs() > 1e-3 && det.is_finite() {
+            a * b.inverse()
+        } else {
+            Matrix::IDENTITY
+        }
+    }
+
+    /// The hourglass control's acceleration of particle i (`Builder::hourglass_control`):
+    /// `a_i = −Σ_j ½ α E V_i V_j W(|X_ij|)/|X_ij|² (δ_ij + δ_ji) x̂_ij / m_i` \[m/s²\].
+    #[inline(never)]
+    fn hourglass_accel(&self, i: usize) -> Vector {
+        let (x, f) = (&self.st.position, &self.de.deformation);
+        let stiff = self.hourglass_e[self.de.material[i] as usize];
+        let m_i = self.de.mass[i];
+        let v_i = m_i / self.st.density[i];
+        let mut a = Vector::ZERO;
+        self.for_each_reference_pair(i, |j, xx, r0| {
+            let xij = x[j] - x[i];
+            let r = xij.length();
+            if r == 0.0 {
+                return;
+            }
+            let e = xij / r;
+            let delta = ((f[i] * xx - xij) + (f[j] * xx - xij)).dot(e);
+            let v_j = self.de.mass[j] / self.st.density[j];
+            let w0 = self.kernel.w(r0, self.h);
+            a -= e * (0.5 * stiff * v_i * v_j * w0 / (r0 * r0) * delta / m_i);
+        });
+        a
+    }
+
     /// W(r) × the pair factor m for a ghost or a dummy (whose W is not stored per slot), where
     /// an effect needs W; 0 otherwise.
     #[inline(always)]
@@ -549,6 +610,9 @@ where
                 wall_force[w] += acc.accel * m_i;
             }
         });
+        if self.hourglass > 0.0 {
+            a += self.hourglass_accel(i);
+        }
         if X::FINISH {
             let ctx = self.particle_ctx(i, t, self.de.pressure[i]);
             self.effects.finish(&ctx, &mut a);

@@ -9,7 +9,7 @@ use crate::eos::EquationOfState;
 use crate::error::{Error, Result};
 use crate::failure::{FailureCriterion, FailureInput, FailureMode};
 use crate::kernel::Kernel;
-use crate::math::{Stress, Vector};
+use crate::math::{Matrix, Stress, Vector};
 use crate::neighbour::{NeighbourSearch, for_each_row_mut};
 use crate::physics::jaumann_update;
 use rayon::prelude::*;
@@ -195,20 +195,30 @@ where
         }
     }
 
+    /// The smoothed deformation gradients F_i of the hourglass control, at x^n.
+    pub(super) fn pass_deformation(&mut self) {
+        let mut f = std::mem::take(&mut self.de.deformation);
+        self.matrix_rows(&mut f, Self::row_deformation);
+        self.de.deformation = f;
+    }
+
     /// Correction pass (only with the corrected momentum): `B_i` at x^n, ρ^n.
     pub(super) fn pass_correction(&mut self) {
         let mut b = std::mem::take(&mut self.de.correction);
-        let min = self.min_chunks();
-        let this = &*self;
-        b.par_chunks_mut(CHUNK)
-            .with_min_len(min)
+        self.matrix_rows(&mut b, Self::row_correction);
+        self.de.correction = b;
+    }
+
+    /// `out[i] = row(self, i)` for every particle, in parallel chunks.
+    fn matrix_rows(&self, out: &mut [Matrix], row: impl Fn(&Self, usize) -> Matrix + Sync) {
+        out.par_chunks_mut(CHUNK)
+            .with_min_len(self.min_chunks())
             .enumerate()
             .for_each(|(c, b)| {
                 for (r, b) in b.iter_mut().enumerate() {
-                    *b = this.row_correction(c * CHUNK + r);
+                    *b = row(self, c * CHUNK + r);
                 }
             });
-        self.de.correction = b;
     }
 
     pub(super) fn pass_gradient(&mut self) {

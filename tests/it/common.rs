@@ -31,9 +31,9 @@ pub fn fuzz_config(cases: u32) -> proptest::test_runner::Config {
 
 /// Two free elastic discs (6 and 4 mm, Δx 1 mm) colliding at +40 and −60 m/s with viscosity
 /// α = β = 1, run for 60 µs (long enough to meet: the gap ≈ 2.5 mm closes at 100 m/s in 25 µs),
-/// with or without the corrected momentum: (relative momentum change, final over initial kinetic
-/// energy).
-pub fn two_disc_collision(corrected_momentum: bool) -> (f64, f64) {
+/// with or without the corrected momentum, with hourglass coefficient `hourglass`: (relative
+/// momentum change, final over initial kinetic energy).
+pub fn two_disc_collision(corrected_momentum: bool, hourglass: f64) -> (f64, f64) {
     use iksph::prelude::*;
     let dx = 1e-3;
     let a = Specimen::disc(Vector::new(0.0, 0.0), 6e-3, dx)
@@ -45,6 +45,7 @@ pub fn two_disc_collision(corrected_momentum: bool) -> (f64, f64) {
     let mut sim = Simulation::builder(a.merge(b).unwrap())
         .material(Material::elastic(rock()))
         .corrected_momentum(corrected_momentum)
+        .hourglass_control(hourglass)
         .effects((ArtificialViscosity::new(1.0, 1.0).unwrap(),))
         .build()
         .unwrap();

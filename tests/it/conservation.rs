@@ -5,7 +5,7 @@ use iksph::prelude::*;
 
 #[test]
 fn momentum_conserved_in_two_body_collision() {
-    let (dp, ke) = common::two_disc_collision(false);
+    let (dp, ke) = common::two_disc_collision(false, 0.0);
     println!("two-body collision: relative momentum change {dp:.2e}, KE {ke:.3} of initial");
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
     // They did collide: kinetic energy went into elastic waves.

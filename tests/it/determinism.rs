@@ -19,6 +19,8 @@ fn run(threads: usize, model: WallModel) -> (Vec<Vector>, Vec<Vector>, Vec<Stres
             .material(Material::elastic(common::rock()))
             .wall(b.with_model(model))
             .wall(t.with_model(model))
+            // The dummy-wall run has the hourglass control on too.
+            .hourglass_control(if model == WallModel::Dummy { 5.0 } else { 0.0 })
             .gradient_correction(true)
             .effects((
                 ArtificialViscosity::new(1.0, 1.0).unwrap(),
@@ -143,6 +145,8 @@ fn fracturing(
         .crack_band(CrackBand::new(1e-3, common::rock().youngs_modulus(), 2.0).unwrap())
         .wall(b.with_model(model))
         .wall(t.with_model(model))
+        // The dummy-wall run has the hourglass control on too (F from x and X: no new state).
+        .hourglass_control(if model == WallModel::Dummy { 5.0 } else { 0.0 })
         .effects((
             ArtificialViscosity::new(1.0, 1.0).unwrap(),
             EnergyEquation,

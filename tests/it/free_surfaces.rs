@@ -63,7 +63,7 @@ fn hole_wall_reads_kirsch_with_the_corrected_momentum() {
 /// round-off in a collision of two free discs (all free surface) …
 #[test]
 fn corrected_momentum_conserves_momentum() {
-    let (dp, ke) = common::two_disc_collision(true);
+    let (dp, ke) = common::two_disc_collision(true, 0.0);
     println!("corrected momentum collision: relative momentum change {dp:.2e}, KE {ke:.3}");
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
     assert!(ke < 0.95, "no collision happened");
@@ -224,4 +224,48 @@ fn dummy_walls_delay_contact_failure_on_a_rotated_specimen() {
     };
     let (dummy, mirror) = (contact(WallModel::Dummy), contact(WallModel::Mirror));
     assert!(dummy > 2.0 * mirror, "dummy {dummy:e} vs mirror {mirror:e}");
+}
+
+/// Hourglass control (α = 5) with dummy-wall platens: the rotated block reads the aligned
+/// block's modulus within 3 % at 15°, 30° and 45° at 1.25 mm (the target 3; measured
+/// −1.50 / −1.33 / −0.84 %; without it −14.3 / −12.3 / −8.5 %), and the aligned block moves by
+/// less than 1 % (an affine field feels no hourglass force; measured +0.25 %).
+#[test]
+fn hourglass_control_gives_a_rotated_block_the_aligned_modulus() {
+    let k = |hourglass| Knobs {
+        wall_model: WallModel::Dummy,
+        hourglass,
+        ..Knobs::at(1.25e-3)
+    };
+    let plain = plane_strain_modulus(&k(0.0)).unwrap().value;
+    let e0 = plane_strain_modulus(&k(5.0)).unwrap().value;
+    println!("aligned block, α 5 vs 0: {:+.4}", e0 / plain - 1.0);
+    assert!((e0 / plain - 1.0).abs() < 0.01, "{:+.4}", e0 / plain - 1.0);
+    for angle in [15.0, 30.0, 45.0] {
+        let e = plane_strain_modulus_rotated(&k(5.0), angle).unwrap().value;
+        let d = e / e0 - 1.0;
+        println!("rotated {angle}°, dummy walls, α 5: {d:+.4}");
+        assert!(d.abs() < 0.03, "{angle}°: {d:+.4}");
+    }
+}
+
+/// The hourglass force is antisymmetric: momentum is conserved to round-off in the collision of
+/// two free discs; a negative or non-finite coefficient is refused by name.
+#[test]
+fn hourglass_control_conserves_momentum() {
+    let (dp, ke) = common::two_disc_collision(false, 5.0);
+    println!("hourglass α 5 collision: relative momentum change {dp:.2e}, KE {ke:.3}");
+    assert!(dp < 1e-12, "relative momentum change {dp:e}");
+    assert!(ke < 0.95, "no collision happened");
+    for bad in [-1.0, f64::NAN] {
+        let err = Simulation::builder(
+            Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap(),
+        )
+        .material(Material::elastic(common::rock()))
+        .hourglass_control(bad)
+        .build()
+        .err()
+        .expect("refused");
+        assert!(err.to_string().contains("hourglass"), "{err}");
+    }
 }
