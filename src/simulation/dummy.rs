@@ -74,9 +74,11 @@ impl Dummies {
         !self.grids.is_empty()
     }
 
-    /// Reserve every buffer at twice its present length (so later steps do not allocate).
+    /// Reserve every buffer to twice its present length plus 64 (so later steps, whose dummy
+    /// counts move by a few as the particles move, do not allocate).
     fn reserve(&mut self) {
         fn twice<T>(v: &mut Vec<T>) {
+            // Capacity ≥ 2 len + 64.
             v.reserve(v.len() + 64);
         }
         twice(&mut self.rho);
