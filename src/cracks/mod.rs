@@ -62,9 +62,11 @@
 mod features;
 mod graph;
 mod measure;
+mod paths;
 mod thresholds;
 
 pub use features::{Face, Feature};
+pub use paths::connects;
 pub use thresholds::{Thresholds, thresholds};
 
 use crate::failure::FailureMode;
@@ -130,6 +132,47 @@ impl<'a> FailureMap<'a> {
     }
     fn failed(&self, i: usize, by: f64) -> bool {
         matches!(self.modes[i], FailureMode::Tensile | FailureMode::Shear) && self.times[i] <= by
+    }
+}
+
+/// A failure map that owns its arrays: what [`FailureMap`] borrows from a simulation, kept after
+/// the simulation is gone (a scene run hands it back in
+/// [`RunOutcome::failures`](crate::scene::RunOutcome::failures)).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FailureState {
+    /// Reference (initial) positions \[m\].
+    pub positions: Vec<Vector>,
+    /// Failure modes.
+    pub modes: Vec<FailureMode>,
+    /// Failure times \[s\] (NaN for intact particles).
+    pub times: Vec<f64>,
+    /// Particle spacing \[m\].
+    pub dx: f64,
+    /// Smoothing length \[m\].
+    pub h: f64,
+}
+
+impl FailureState {
+    /// A copy of a simulation's failure map now; `None` when it holds no failure state.
+    pub fn of(sim: &dyn SimulationView) -> Option<Self> {
+        let m = FailureMap::of(sim)?;
+        Some(Self {
+            positions: m.positions.to_vec(),
+            modes: m.modes.to_vec(),
+            times: m.times.to_vec(),
+            dx: m.dx,
+            h: m.h,
+        })
+    }
+    /// The borrowed view the analytics take.
+    pub fn map(&self) -> FailureMap<'_> {
+        FailureMap {
+            positions: &self.positions,
+            modes: &self.modes,
+            times: &self.times,
+            dx: self.dx,
+            h: self.h,
+        }
     }
 }
 

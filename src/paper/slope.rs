@@ -3,15 +3,44 @@
 use super::{H_OVER_DX, RockSim, paper_rock, slope_strength};
 use crate::boundary::{Slip, Wall};
 use crate::coupling::DefaultCoupling;
+use crate::cracks::{CrackOptions, FailureMap};
 use crate::effects::{ArtificialViscosity, CrackContact, Gravity};
 use crate::error::Result;
-use crate::failure::MohrCoulomb;
+use crate::failure::{FailureMode, MohrCoulomb};
 use crate::fissure::{Fissure, Pdsm, PdsmReport};
 use crate::loading::{Curve, LoadingOptions, Record, Sample};
 use crate::material::{Elastic, Material};
 use crate::math::Vector;
 use crate::simulation::{Simulation, SimulationView};
 use crate::specimen::Specimen;
+use serde::Serialize;
+
+/// Radius of the toe and crest zones of [`Slope::observations`] \[m\].
+pub const SLOPE_ZONE_M: f64 = 5.0;
+
+/// A jointed slope's run against the paper's observations ([`Slope::observations`]); the
+/// overload factors are those of the first sample at or after the event.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SlopeObservations {
+    /// F_o at the first failure.
+    pub first_failure_overload: Option<f64>,
+    /// The first failure's distance from the nearest joint's centre line, in h (the opened
+    /// joint reaches r_d = h from it).
+    pub first_failure_from_joint_h: Option<f64>,
+    /// How many of the first ten failures lie within 3 h of a joint.
+    pub first_ten_near_joints: usize,
+    /// F_o at the first failure within [`SLOPE_ZONE_M`] of the toe ([`Slope::toe`]).
+    pub toe_overload: Option<f64>,
+    /// F_o at the first failure within [`SLOPE_ZONE_M`] of the crest edge ([`Slope::crest`]).
+    pub crest_overload: Option<f64>,
+    /// F_o at mobilisation: the largest displacement first above Δx.
+    pub mobilisation_overload: Option<f64>,
+    /// Share of the particles failed at mobilisation (issue 16: below 0.4).
+    pub failed_at_mobilisation: Option<f64>,
+    /// Whether at mobilisation the failed particles and the joints they touch link the toe
+    /// zone to the crest bench's top surface ([`crate::cracks::connects`]): the sliding surface.
+    pub toe_to_top_path: Option<bool>,
+}
 
 /// The slope's simulation type.
 pub type SlopeSim = RockSim<DefaultCoupling, (ArtificialViscosity, CrackContact, Gravity)>;
@@ -23,6 +52,13 @@ pub type SlopeSim = RockSim<DefaultCoupling, (ArtificialViscosity, CrackContact,
 /// opened by PDSM deletion (r_d = h). Bottom and sides on rollers (frictionless mirror walls; a
 /// no-slip base produced spurious tensile failures along the base row at F_o ≈ 0.3, so it is not
 /// used); gravity ramped from zero, `g_eff = g λ t`, so the overload factor is `F_o = λ t`.
+///
+/// **Quasi-static criterion** for λ: the overload factor may rise by at most 1/40 per P-wave
+/// transit across the slope, `λ ≤ 1/(40 t_P)` with `t_P = W/c_P` = 21.9 ms (W = 57.3 m), i.e.
+/// λ ≤ 1.14 /s ([`Slope::quasi_static_rate`]); the default λ = 1 /s meets it. Measured at
+/// Δx = 0.7 m (docs/specimens.md): the share of particles failed at mobilisation is 67.7, 28.3,
+/// 24.8 and 22.0 % at λ = 10, 2, 1 and 0.5 /s, the first failure's F_o 0.42, 0.38, 0.39, 0.39 —
+/// the faster ramps overshoot dynamically and their stress waves break the slope's body.
 #[derive(Clone, Debug)]
 pub struct Slope {
     /// Particle spacing \[m\].
@@ -93,13 +129,14 @@ impl Slope {
         out
     }
 
-    /// Default slope at spacing dx (0.35 m ≈ 11.7 k particles): overload rate 10 /s.
+    /// Default slope at spacing dx (0.35 m ≈ 11.4 k particles): overload rate 1 /s (the
+    /// quasi-static criterion above).
     pub fn new(dx: f64) -> Self {
         Self {
             dx,
             rock: paper_rock(),
             strength: slope_strength(),
-            overload_rate: 10.0,
+            overload_rate: 1.0,
             joints: Self::joint_set(),
             viscosity: (1.0, 0.5),
         }
@@ -108,6 +145,86 @@ impl Slope {
     /// Wave transit across the width \[s\].
     pub fn transit_time(&self) -> f64 {
         Self::outline()[1].x / self.rock.p_wave_speed()
+    }
+
+    /// The fastest quasi-static overload rate \[1/s\]: one unit of F_o per 40 transits,
+    /// `1/(40 t_P)`.
+    pub fn quasi_static_rate(&self) -> f64 {
+        1.0 / (40.0 * self.transit_time())
+    }
+
+    /// The toe: the foot of the face \[m\].
+    pub fn toe() -> Vector {
+        Self::outline()[4]
+    }
+
+    /// The crest edge: the top of the face \[m\].
+    pub fn crest() -> Vector {
+        Self::outline()[3]
+    }
+
+    /// The paper's observations (Sec. 5.4: "the crack is first generated along the joint
+    /// surface, and the slope toe is firstly destroyed. Finally it forms an obvious sliding
+    /// surface") and issue 16's reading of them, measured on a run's failure map and record
+    /// (any overload curve: `strain` = F_o, `stress` = the largest displacement).
+    pub fn observations(&self, map: &FailureMap<'_>, record: &Record) -> SlopeObservations {
+        let n = map.positions.len();
+        let failed =
+            |i: usize| map.modes[i].is_failed() && map.modes[i] != FailureMode::PreExisting;
+        // F_o at time t: the first sample at or after it.
+        let overload = |t: f64| {
+            record
+                .samples
+                .iter()
+                .find(|s| s.time >= t)
+                .map_or(f64::NAN, |s| s.strain)
+        };
+        let mut order: Vec<usize> = (0..n).filter(|&i| failed(i)).collect();
+        order.sort_by(|&a, &b| map.times[a].total_cmp(&map.times[b]).then(a.cmp(&b)));
+        let to_joint = |p: Vector| {
+            self.joints
+                .iter()
+                .map(|j| j.distance(p) / map.h)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let first_in = |centre: Vector| {
+            order
+                .iter()
+                .find(|&&i| (map.positions[i] - centre).length() < SLOPE_ZONE_M)
+                .map(|&i| overload(map.times[i]))
+        };
+        let mobilised = record.samples.iter().find(|s| s.stress > map.dx);
+        let (toe, crest) = (Self::toe(), Self::crest());
+        let at_toe = |p: Vector| (p - toe).length() < SLOPE_ZONE_M;
+        let on_top = |p: Vector| p.y > crest.y - 1.5 * map.dx && p.x >= crest.x;
+        SlopeObservations {
+            first_failure_overload: order.first().map(|&i| overload(map.times[i])),
+            first_failure_from_joint_h: order.first().map(|&i| to_joint(map.positions[i])),
+            first_ten_near_joints: order
+                .iter()
+                .take(10)
+                .filter(|&&i| to_joint(map.positions[i]) < 3.0)
+                .count(),
+            toe_overload: first_in(toe),
+            crest_overload: first_in(crest),
+            mobilisation_overload: mobilised.map(|s| s.strain),
+            failed_at_mobilisation: mobilised.map(|s| {
+                (0..n)
+                    .filter(|&i| failed(i) && map.times[i] <= s.time)
+                    .count() as f64
+                    / n as f64
+            }),
+            toe_to_top_path: mobilised.map(|s| {
+                crate::cracks::connects(
+                    map,
+                    &self.joints,
+                    &CrackOptions::default(),
+                    s.time,
+                    &at_toe,
+                    &on_top,
+                )
+            }),
+        }
     }
 
     /// The particles after PDSM, in Morton order ([`Specimen::sort_spatially`]).

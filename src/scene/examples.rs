@@ -209,7 +209,7 @@ fn slope_scene() -> Scene {
     });
     s.effects.viscosity = viscosity(sl.viscosity);
     s.effects.crack_contact = Some(ContactSpec { stiffness: 1.0 });
-    s.stop.max_strain = Some(40.0);
+    s.stop.max_strain = Some(4.0);
     s.stop.max_measure = Some(3.0 * sl.dx);
     s.output.sample_every_steps = 100;
     s

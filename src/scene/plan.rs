@@ -49,6 +49,8 @@ pub struct Plan {
     pub checkpoints: String,
     /// The files the run writes.
     pub outputs: Vec<&'static str>,
+    /// What looks wrong for a rock test but is not an error ([`Built::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 impl std::fmt::Display for Plan {
@@ -92,7 +94,11 @@ impl std::fmt::Display for Plan {
             } else {
                 self.effects.join(", ")
             }
-        )
+        )?;
+        for w in &self.warnings {
+            write!(f, "\nwarning          {w}")?;
+        }
+        Ok(())
     }
 }
 
@@ -151,6 +157,7 @@ impl Built {
             .into_iter()
             .fold((f64::INFINITY, ""), |a, b| if b.0 < a.0 { b } else { a });
         let steps = steps.ceil() as u64;
+        let seconds = steps as f64 * n as f64 / (PARTICLE_STEPS_PER_THREAD * threads.max(1) as f64);
         let mut effects = Vec::new();
         let e = &self.effects;
         for (on, name) in [
@@ -181,16 +188,85 @@ impl Built {
             estimated_steps: steps,
             steps_from: from,
             estimated_memory_bytes: memory_estimate(n as f64) as u64,
-            estimated_seconds: steps as f64 * n as f64
-                / (PARTICLE_STEPS_PER_THREAD * threads.max(1) as f64),
+            estimated_seconds: seconds,
             threads,
             curve: self.curve,
             effects,
             checkpoints: checkpoint_schedule(&scene.output, n),
             outputs: outputs(scene, self.strength.is_some()),
+            warnings: self.warnings(scene, seconds, threads),
         }
     }
+
+    /// Scene sanity warnings (`iksph check`; warnings, not errors — each of these can be
+    /// meant):
+    /// - platens closing faster than [`QUASI_STATIC_PLATEN`] of the P-wave speed: an impact,
+    ///   not a quasi-static test;
+    /// - gravity overloaded faster than the quasi-static criterion of
+    ///   [`crate::paper::Slope`], `λ W/c_P ≤ 1/40` (W the larger extent of the specimen): the
+    ///   response is dynamic (the slope at Δx 0.7 m and λ = 10 /s is 67.7 % failed when it
+    ///   mobilises, at 1 /s 24.8 %; docs/specimens.md);
+    /// - ν ≥ [`NEAR_INCOMPRESSIBLE`]: K/G = 2(1 + ν)/(3(1 − 2ν)) grows without bound, and the
+    ///   time step shrinks with c_P;
+    /// - an estimated run time above a day.
+    pub fn warnings(&self, scene: &Scene, seconds: f64, threads: usize) -> Vec<String> {
+        let mut out = Vec::new();
+        let c = self.rock.p_wave_speed();
+        if let Some(p) = &scene.platens
+            && p.speed_m_s > QUASI_STATIC_PLATEN * c
+        {
+            out.push(format!(
+                "platens.speed_m_s = {} is {:.2} % of the P-wave speed {c:.0} m/s: an impact, \
+                 not a quasi-static test (keep it below {:.0} % of c_P)",
+                p.speed_m_s,
+                100.0 * p.speed_m_s / c,
+                100.0 * QUASI_STATIC_PLATEN
+            ));
+        }
+        if self.overload_rate > 0.0 {
+            let extent = self.specimen_extent();
+            let per_transit = self.overload_rate * extent / c;
+            if per_transit > 1.0 / 40.0 {
+                out.push(format!(
+                    "gravity.overload_rate_per_s = {} raises the overload factor by {per_transit:.3} \
+                     per P-wave transit across the specimen ({extent:.1} m at {c:.0} m/s): \
+                     dynamic, not quasi-static (keep it below 1/40 per transit, \
+                     λ ≤ {:.3} /s)",
+                    self.overload_rate,
+                    c / (40.0 * extent)
+                ));
+            }
+        }
+        let nu = self.rock.poisson_ratio();
+        if nu >= NEAR_INCOMPRESSIBLE {
+            out.push(format!(
+                "material.poisson_ratio = {nu} is close to 0.5: K/G = {:.1} and the time step \
+                 shrinks with the P-wave speed",
+                2.0 * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu))
+            ));
+        }
+        if seconds > 86_400.0 {
+            out.push(format!(
+                "the run is estimated to take {} on {threads} thread(s): more than a day",
+                human_seconds(seconds)
+            ));
+        }
+        out
+    }
+
+    /// The larger side of the specimen's bounding box \[m\].
+    fn specimen_extent(&self) -> f64 {
+        let (lo, hi) = self.specimen.bounds();
+        (hi - lo).max_element()
+    }
 }
+
+/// Platen speed above which `iksph check` warns, as a fraction of c_P (1 %; the specimens run
+/// at 25 mm/s, 10⁻⁵ c_P; fuzzing found blow-ups from 0.6 c_P).
+pub const QUASI_STATIC_PLATEN: f64 = 0.01;
+
+/// Poisson ratio from which `iksph check` warns of near-incompressibility.
+pub const NEAR_INCOMPRESSIBLE: f64 = 0.45;
 
 /// The files a run of `scene` writes (`failure`: a failure criterion is on).
 fn outputs(scene: &Scene, failure: bool) -> Vec<&'static str> {

@@ -98,6 +98,10 @@ pub struct RunOutcome {
     pub resumed_from: Option<u64>,
     /// Checkpoints this process wrote.
     pub checkpoints: u64,
+    /// The final failure map (reference positions, modes, failure times), for analyses of
+    /// one's own ([`crate::cracks::connects`], [`crate::paper::Slope::observations`]); `None`
+    /// without a failure criterion.
+    pub failures: Option<crate::cracks::FailureState>,
 }
 
 /// Why a run ended without its outputs.
@@ -554,6 +558,7 @@ impl Job<'_> {
                     files,
                     resumed_from,
                     checkpoints,
+                    failures: crate::cracks::FailureState::of(sim),
                 })
             }
             Err(error) => {

@@ -309,3 +309,41 @@ fn step_estimate_follows_the_platen_ramp() {
     let t = (2.0 * 0.001 * 0.1 * 3.2e-3 / 0.125f64).sqrt();
     assert!((est * plan.time_step_s / t - 1.0).abs() < 1e-3);
 }
+
+#[test]
+fn check_warns_of_dynamic_loading_near_incompressibility_and_long_runs() {
+    // Every shipped scene is quasi-static and plain: no warning.
+    for name in Scene::EXAMPLES {
+        let plan = Scene::example(name).unwrap().plan().unwrap();
+        assert!(plan.warnings.is_empty(), "{name}: {:?}", plan.warnings);
+    }
+    // The slope at its old overload rate, 10 /s: 0.22 per transit.
+    let mut s = Scene::example("jointed_slope").unwrap();
+    s.gravity.as_mut().unwrap().overload_rate_per_s = Some(10.0);
+    let w = s.plan().unwrap().warnings;
+    assert!(
+        w.len() == 1 && w[0].starts_with("gravity.overload_rate_per_s = 10 "),
+        "{w:?}"
+    );
+    // Platens at 100 m/s (3.8 % of c_P), ν = 0.49, and a run of more than a day.
+    let mut s = Scene::example("single_flaw").unwrap();
+    s.platens.as_mut().unwrap().speed_m_s = 100.0;
+    let w = s.plan().unwrap().warnings;
+    assert!(
+        w.len() == 1 && w[0].starts_with("platens.speed_m_s = 100 "),
+        "{w:?}"
+    );
+    let mut s = Scene::example("single_flaw").unwrap();
+    s.material.poisson_ratio = 0.49;
+    s.time.max_steps = 100_000_000;
+    s.stop.max_strain = Some(10.0);
+    let w = s.plan().unwrap().warnings;
+    assert!(
+        w.iter()
+            .any(|w| w.starts_with("material.poisson_ratio = 0.49 "))
+            && w.iter().any(|w| w.ends_with("more than a day")),
+        "{w:?}"
+    );
+    // The plan prints them.
+    assert!(format!("{}", s.plan().unwrap()).contains("\nwarning          material.poisson_ratio"));
+}

@@ -264,8 +264,12 @@ fn two_flaws_grow_wings_and_coalesce() {
 
 #[test]
 fn jointed_slope_fails_at_joint_tips_then_mobilises() {
+    // Issue 16, target 5 (coarse): the first failures on the joints, and at mobilisation a
+    // failed step path from the toe to the top surface with less than 40 % of the particles
+    // failed. The quasi-static overload rate (1 /s) is what keeps the body whole: at 10 /s this
+    // slope is 67.7 % failed when it mobilises (docs/specimens.md).
     let slope = iksph::paper::Slope::new(0.7);
-    let h = 1.2 * slope.dx;
+    assert!(slope.overload_rate <= slope.quasi_static_rate());
     let (mut sim, pdsm) = slope.build().unwrap();
     assert!(pdsm.marked > 50 && slope.joints.len() >= 5);
     let opts = LoadingOptions {
@@ -278,33 +282,24 @@ fn jointed_slope_fails_at_joint_tips_then_mobilises() {
     };
     let rec = slope.run(&mut sim, &opts, &mut |_| {}).unwrap();
     let ff = rec.first_failure.unwrap();
-    let p = Vector::from(ff.position);
-    let to_joint = slope
-        .joints
-        .iter()
-        .map(|j| j.distance(p))
-        .fold(f64::INFINITY, f64::min);
-    let f_first = ff.sample.strain;
-    let f_mob = rec
-        .samples
-        .iter()
-        .find(|s| s.stress > slope.dx)
-        .map(|s| s.strain)
-        .unwrap();
-    println!(
-        "slope: first failure {:?} {:.2} h from a joint at F_o {f_first:.2}; mobilisation at F_o {f_mob:.2}",
-        ff.mode,
-        to_joint / h
-    );
+    let obs = slope.observations(&FailureMap::of(&sim).unwrap(), &rec);
+    println!("slope: first failure {:?}, {obs:?}", ff.mode);
     assert_eq!(ff.mode, FailureMode::Tensile);
     // The opened joint reaches r_d = h from its centre line: within 2 h of its face.
-    assert!(
-        to_joint < 3.0 * h,
-        "first failure {:.2} h from the nearest joint",
-        to_joint / h
+    let (first, to_joint) = (
+        obs.first_failure_overload.unwrap(),
+        obs.first_failure_from_joint_h.unwrap(),
     );
     assert!(
-        f_first > 0.05 && f_first < f_mob && f_mob < 10.0,
-        "F_o {f_first} then {f_mob}"
+        to_joint < 3.0,
+        "first failure {to_joint:.2} h from the nearest joint"
     );
+    assert!(obs.first_ten_near_joints >= 8, "{obs:?}");
+    let mobilised = obs.mobilisation_overload.unwrap();
+    assert!(
+        first > 0.05 && first < mobilised && mobilised < 10.0,
+        "{obs:?}"
+    );
+    assert!(obs.failed_at_mobilisation.unwrap() < 0.4, "{obs:?}");
+    assert_eq!(obs.toe_to_top_path, Some(true), "{obs:?}");
 }
