@@ -69,6 +69,7 @@ mod error;
 pub mod failure;
 pub mod files;
 pub mod fissure;
+pub mod heterogeneity;
 pub mod kernel;
 pub mod loading;
 pub mod material;

@@ -81,6 +81,8 @@ fn field_of(name: &str) -> Option<&'static str> {
         "fracture_energy" => "failure.fracture_energy_j_m2",
         "band_width_over_dx" => "failure.band_width_dx",
         "shear_fracture_energy" => "failure.shear_fracture_energy_j_m2",
+        "weibull_modulus" => "failure.weibull_modulus",
+        "weibull_reference_area" => "failure.weibull_reference_area_m2",
         "viscosity_alpha" => "effects.viscosity.alpha",
         "viscosity_beta" => "effects.viscosity.beta",
         "artificial_stress_epsilon" => "effects.artificial_stress.epsilon",

@@ -91,6 +91,9 @@ where
     if let Some(band) = b.crack_band {
         builder = builder.crack_band(band);
     }
+    if let Some(w) = b.weibull {
+        builder = builder.strength_heterogeneity(w);
+    }
     for w in &b.walls {
         builder = builder.wall(w.clone());
     }

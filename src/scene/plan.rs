@@ -200,13 +200,13 @@ impl Built {
 
     /// Scene sanity warnings (`iksph check`; warnings, not errors — each of these can be
     /// meant):
-    /// - platens closing faster than [`QUASI_STATIC_PLATEN`] of the P-wave speed: an impact,
+    /// - platens closing faster than 1 % of the P-wave speed: an impact,
     ///   not a quasi-static test;
     /// - gravity overloaded faster than the quasi-static criterion of
     ///   [`crate::paper::Slope`], `λ W/c_P ≤ 1/40` (W the larger extent of the specimen): the
     ///   response is dynamic (the slope at Δx 0.7 m and λ = 10 /s is 67.7 % failed when it
     ///   mobilises, at 1 /s 24.8 %; docs/specimens.md);
-    /// - ν ≥ [`NEAR_INCOMPRESSIBLE`]: K/G = 2(1 + ν)/(3(1 − 2ν)) grows without bound, and the
+    /// - ν ≥ 0.45: K/G = 2(1 + ν)/(3(1 − 2ν)) grows without bound, and the
     ///   time step shrinks with c_P;
     /// - an estimated run time above a day.
     pub fn warnings(&self, scene: &Scene, seconds: f64, threads: usize) -> Vec<String> {

@@ -221,6 +221,18 @@ pub struct FailureSpec {
     /// instantaneous.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shear_fracture_energy_j_m2: Option<f64>,
+    /// Weibull modulus m of a seeded strength per particle (`Builder::strength_heterogeneity`,
+    /// [`crate::heterogeneity`]); absent: every particle has the material's strengths.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weibull_modulus: Option<f64>,
+    /// Reference area A_0 \[m²\] whose median strengths the material's are (default: Δx², the
+    /// scene's own particle area; fix it across a resolution study; only with
+    /// `weibull_modulus`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weibull_reference_area_m2: Option<f64>,
+    /// Seed of the strengths (default 1; only with `weibull_modulus`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weibull_seed: Option<u64>,
 }
 
 /// What PDSM does to the particles near a fissure.

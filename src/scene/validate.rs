@@ -96,6 +96,8 @@ pub struct Built {
     pub nonlocal_failure: bool,
     /// Tensile failure softens over this crack band.
     pub crack_band: Option<CrackBand>,
+    /// Seeded Weibull strengths per particle.
+    pub weibull: Option<crate::heterogeneity::Weibull>,
     /// Platens first (bottom, top), then rollers.
     pub walls: Vec<Wall>,
     /// The effects.
@@ -122,6 +124,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     let (rock, eos) = material(&scene.material)?;
     let strength = strength(scene)?;
     let crack_band = crack_band(scene, &rock, strength.as_ref(), dx)?;
+    let weibull = weibull(scene, strength.is_some(), dx)?;
     let (mut specimen, size) = super::shape::shape(scene, dx, memory)?;
     let (fissures, pdsm_marked) =
         super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
@@ -144,6 +147,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
         crack_band,
+        weibull,
         walls,
         effects,
         h_over_dx,
@@ -234,6 +238,40 @@ fn strength(scene: &Scene) -> Check<Option<MohrCoulomb>> {
             ))
         }
     }
+}
+
+/// The strength heterogeneity of `[failure] weibull_modulus` (`weibull_reference_area_m2`,
+/// default Δx²; `weibull_seed`, default 1).
+fn weibull(scene: &Scene, failure: bool, dx: f64) -> Check<Option<crate::heterogeneity::Weibull>> {
+    let f = &scene.failure;
+    let Some(m) = f.weibull_modulus else {
+        unused(
+            "failure.weibull_reference_area_m2",
+            &f.weibull_reference_area_m2,
+            "without failure.weibull_modulus",
+        )?;
+        unused(
+            "failure.weibull_seed",
+            &f.weibull_seed,
+            "without failure.weibull_modulus",
+        )?;
+        return Ok(None);
+    };
+    let field = "failure.weibull_modulus";
+    if !failure {
+        return bad(
+            field,
+            "needs a failure criterion (criterion = \"mohr_coulomb\")",
+        );
+    }
+    let area = positive(
+        "failure.weibull_reference_area_m2",
+        f.weibull_reference_area_m2.unwrap_or(dx * dx),
+    )?;
+    let w =
+        crate::heterogeneity::Weibull::new(positive(field, m)?, area, f.weibull_seed.unwrap_or(1))
+            .map_err(lib(field))?;
+    Ok(Some(w))
 }
 
 /// The crack band of `[failure] fracture_energy_j_m2` (and `band_width_dx`), refused when it

@@ -39,6 +39,7 @@ struct Options {
     corrected_momentum: bool,
     nonlocal_failure: bool,
     crack_band: Option<CrackBand>,
+    weibull: Option<crate::heterogeneity::Weibull>,
     domain: Option<(Vector, Vector)>,
     skin_over_h: f64,
     clump: Option<f64>,
@@ -67,6 +68,7 @@ impl Simulation {
                 corrected_momentum: false,
                 nonlocal_failure: false,
                 crack_band: None,
+                weibull: None,
                 domain: None,
                 skin_over_h: 0.1,
                 clump: None,
@@ -213,6 +215,15 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// and a softening record per particle and a branch in the particle pass. Off by default.
     pub fn crack_band(mut self, band: CrackBand) -> Self {
         self.options.crack_band = Some(band);
+        self
+    }
+    /// Strength heterogeneity (issue 16, [`crate::heterogeneity`]): each particle's failure
+    /// check sees its stress divided by a seeded Weibull strength scale s_i (median 1 for a
+    /// particle of the reference area), so its strengths are s_i times the material's. Needs a
+    /// failure criterion (ignored by [`NoFailure`](crate::failure::NoFailure)); costs one f64
+    /// per particle and a multiply in the failure pass. Off by default.
+    pub fn strength_heterogeneity(mut self, weibull: crate::heterogeneity::Weibull) -> Self {
+        self.options.weibull = Some(weibull);
         self
     }
     /// Clumping monitor: after every step, if two particles are closer than
@@ -363,6 +374,13 @@ where
             clump,
             n0: Vec::new(),
         };
+        if let (true, Some(w)) = (F::ACTIVE, o.weibull) {
+            sim.fr.strength = if sp.area.is_empty() {
+                w.scales(&vec![dx * dx; sim.st.position.len()])
+            } else {
+                w.scales(&sp.area)
+            };
+        }
         if sim.crack_band.is_some() {
             let n = sim.fr.mode.len();
             sim.fr.softening = vec![crate::damage::Softening::default(); n];
@@ -460,6 +478,7 @@ fn arrays<F: FailureCriterion, X: Effect>(
         },
         softening: Vec::new(),
         damage: Vec::new(),
+        strength: Vec::new(),
     };
     let de = Derived {
         // m = ρ0 × area (dx² unless the specimen carries areas, e.g. Voronoi cells).

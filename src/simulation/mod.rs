@@ -193,6 +193,8 @@ struct Fracture<H> {
     /// Crack-band state and damage D per particle (empty without a crack band).
     softening: Vec<crate::damage::Softening>,
     damage: Vec<f64>,
+    /// Strength scale s_i per particle (`Builder::strength_heterogeneity`; empty without).
+    strength: Vec<f64>,
 }
 
 /// Quantities derived from the state at each rate evaluation.

@@ -138,7 +138,14 @@ fn fracturing(
         });
     let [b, t] = compression_platens(&s, 2.0, 1e-5).unwrap();
     let strength = MohrCoulomb::new(1e5, 30f64.to_radians(), 2e4).unwrap();
-    Simulation::builder(s)
+    let builder = Simulation::builder(s);
+    // The dummy-wall run has Weibull strengths too (rebuilt from the seed: no new state).
+    let builder = match model {
+        WallModel::Dummy => builder
+            .strength_heterogeneity(iksph::heterogeneity::Weibull::new(10.0, 1e-6, 3).unwrap()),
+        _ => builder,
+    };
+    builder
         .material(Material::elastic(common::rock()).with_failure(strength))
         .coupling(PairMask)
         // A crack band: the softening records and damage are checkpointed too.

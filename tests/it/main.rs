@@ -21,6 +21,7 @@ mod free_surfaces;
 mod fuzz_checkpoint;
 mod fuzz_corpus;
 mod fuzz_scene;
+mod heterogeneity;
 mod kernels;
 mod neighbours;
 mod packing;
