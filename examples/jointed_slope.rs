@@ -5,7 +5,7 @@
 //! staggered), opened by PDSM. Rock: ρ 2600, E 17 GPa, ν 0.14, c 6 MPa, φ 40°, σ_t 0.3 MPa.
 //! Default Δx = 0.35 m (≈ 11 k particles). Base and sides on rollers; gravity ramps from zero,
 //! F_o = λ t with λ = 1 /s (the quasi-static criterion of `Slope`: one unit of overload per
-//! ≈ 46 wave transits across the slope; ≈ 67 k steps, about ten minutes on two cores).
+//! ≈ 46 wave transits across the slope; ≈ 77 k steps, about 8 minutes).
 //!
 //! Reports the overload factor F_o at the first failure and at mobilisation (largest displacement
 //! above Δx: the sliding surface has formed), the paper's observations (`Slope::observations`:
@@ -22,18 +22,17 @@ mod common;
 
 fn main() {
     let (scene, outcome) = common::run("jointed_slope");
-    let rec = &outcome.record;
-    let dx = scene.specimen.dx_m;
-    let f_first = rec.first_failure.map(|f| f.sample.strain);
-    let f_mob = rec.samples.iter().find(|s| s.stress > dx).map(|s| s.strain);
-    println!(
-        "overload factor at first failure: {f_first:?}; at mobilisation (displacement > Δx): {f_mob:?}"
-    );
     let Some(failures) = &outcome.failures else {
         return;
     };
-    let o = iksph::paper::Slope::new(dx).observations(&failures.map(), rec);
+    let o = iksph::paper::Slope::new(scene.specimen.dx_m)
+        .observations(&failures.map(), &outcome.record);
     let f = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
+    println!(
+        "overload factor at first failure: {}; at mobilisation (displacement > Δx): {}",
+        f(o.first_failure_overload),
+        f(o.mobilisation_overload)
+    );
     println!(
         "first failure {} h from a joint; {} of the first ten within 3 h of one",
         f(o.first_failure_from_joint_h),

@@ -236,6 +236,16 @@ pub struct Principal {
 }
 
 impl Principal {
+    /// The principal stresses of `k σ` for k > 0: each value times k, the directions kept.
+    #[inline]
+    pub fn scaled(self, k: f64) -> Self {
+        Self {
+            major: self.major * k,
+            minor: self.minor * k,
+            out_of_plane: self.out_of_plane * k,
+            angle: self.angle,
+        }
+    }
     /// Largest of the three principal stresses (3-D-consistent mode of PHYSICS.md B.1).
     #[inline]
     pub fn max3(&self) -> f64 {

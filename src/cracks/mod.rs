@@ -130,7 +130,8 @@ impl<'a> FailureMap<'a> {
             h: sim.smoothing_length(),
         })
     }
-    fn failed(&self, i: usize, by: f64) -> bool {
+    /// Particle i failed (tensile or shear; not pre-existing) by time `by` \[s\].
+    pub(crate) fn failed(&self, i: usize, by: f64) -> bool {
         matches!(self.modes[i], FailureMode::Tensile | FailureMode::Shear) && self.times[i] <= by
     }
 }

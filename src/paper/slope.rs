@@ -6,7 +6,7 @@ use crate::coupling::DefaultCoupling;
 use crate::cracks::{CrackOptions, FailureMap};
 use crate::effects::{ArtificialViscosity, CrackContact, Gravity};
 use crate::error::Result;
-use crate::failure::{FailureMode, MohrCoulomb};
+use crate::failure::MohrCoulomb;
 use crate::fissure::{Fissure, Pdsm, PdsmReport};
 use crate::loading::{Curve, LoadingOptions, Record, Sample};
 use crate::material::{Elastic, Material};
@@ -169,8 +169,6 @@ impl Slope {
     /// (any overload curve: `strain` = F_o, `stress` = the largest displacement).
     pub fn observations(&self, map: &FailureMap<'_>, record: &Record) -> SlopeObservations {
         let n = map.positions.len();
-        let failed =
-            |i: usize| map.modes[i].is_failed() && map.modes[i] != FailureMode::PreExisting;
         // F_o at time t: the first sample at or after it.
         let overload = |t: f64| {
             record
@@ -179,7 +177,7 @@ impl Slope {
                 .find(|s| s.time >= t)
                 .map_or(f64::NAN, |s| s.strain)
         };
-        let mut order: Vec<usize> = (0..n).filter(|&i| failed(i)).collect();
+        let mut order: Vec<usize> = (0..n).filter(|&i| map.failed(i, f64::INFINITY)).collect();
         order.sort_by(|&a, &b| map.times[a].total_cmp(&map.times[b]).then(a.cmp(&b)));
         let to_joint = |p: Vector| {
             self.joints
@@ -208,12 +206,8 @@ impl Slope {
             toe_overload: first_in(toe),
             crest_overload: first_in(crest),
             mobilisation_overload: mobilised.map(|s| s.strain),
-            failed_at_mobilisation: mobilised.map(|s| {
-                (0..n)
-                    .filter(|&i| failed(i) && map.times[i] <= s.time)
-                    .count() as f64
-                    / n as f64
-            }),
+            failed_at_mobilisation: mobilised
+                .map(|s| (0..n).filter(|&i| map.failed(i, s.time)).count() as f64 / n as f64),
             toe_to_top_path: mobilised.map(|s| {
                 crate::cracks::connects(
                     map,

@@ -264,13 +264,13 @@ fn weibull(scene: &Scene, failure: bool, dx: f64) -> Check<Option<crate::heterog
             "needs a failure criterion (criterion = \"mohr_coulomb\")",
         );
     }
-    let area = positive(
-        "failure.weibull_reference_area_m2",
+    // Weibull::new checks both values; `lib` names their fields (checks::field_of).
+    let w = crate::heterogeneity::Weibull::new(
+        m,
         f.weibull_reference_area_m2.unwrap_or(dx * dx),
-    )?;
-    let w =
-        crate::heterogeneity::Weibull::new(positive(field, m)?, area, f.weibull_seed.unwrap_or(1))
-            .map_err(lib(field))?;
+        f.weibull_seed.unwrap_or(1),
+    )
+    .map_err(lib(field))?;
     Ok(Some(w))
 }
 

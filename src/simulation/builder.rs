@@ -221,7 +221,7 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// check sees its stress divided by a seeded Weibull strength scale s_i (median 1 for a
     /// particle of the reference area), so its strengths are s_i times the material's. Needs a
     /// failure criterion (ignored by [`NoFailure`](crate::failure::NoFailure)); costs one f64
-    /// per particle and a multiply in the failure pass. Off by default.
+    /// per particle and a few multiplies in the failure pass. Off by default.
     pub fn strength_heterogeneity(mut self, weibull: crate::heterogeneity::Weibull) -> Self {
         self.options.weibull = Some(weibull);
         self

@@ -420,33 +420,17 @@ where
                 (s.total(p), p)
             };
             let principal = sigma.principal();
-            let mut new = match this.fr.strength.get(i) {
-                None => mat.failure.check(
-                    &FailureInput {
-                        stress: sigma,
-                        principal,
-                        pressure: p,
-                        dt,
-                        time: t,
-                    },
-                    h,
-                ),
-                // Strengths × s_i ⇔ stress / s_i (crate::heterogeneity).
-                Some(&scale) => {
-                    let k = 1.0 / scale;
-                    let scaled = sigma * k;
-                    mat.failure.check(
-                        &FailureInput {
-                            stress: scaled,
-                            principal: scaled.principal(),
-                            pressure: p * k,
-                            dt,
-                            time: t,
-                        },
-                        h,
-                    )
-                }
+            // Strengths × s_i ⇔ stress / s_i (crate::heterogeneity); k = 1 without, which
+            // leaves every value bit for bit as it is.
+            let k = this.fr.strength.get(i).map_or(1.0, |s| 1.0 / s);
+            let input = FailureInput {
+                stress: sigma * k,
+                principal: principal.scaled(k),
+                pressure: p * k,
+                dt,
+                time: t,
             };
+            let mut new = mat.failure.check(&input, h);
             if let (Some((sf, d)), Some(cb)) = (band, this.crack_band.as_ref()) {
                 // Tension softens over the band; shear too with a mode-II energy, else it
                 // fails at once. A softening particle that the criterion reports in the other
