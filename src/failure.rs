@@ -197,6 +197,19 @@ impl MohrCoulomb {
     pub fn uniaxial_compressive_strength(&self) -> f64 {
         self.two_c_sqrt_n
     }
+    /// Peak major stress under a confining pressure σ3 ≥ 0 (compression-positive) \[Pa\]:
+    /// `σ1 = UCS + N σ3` with `N = tan²(45° + φ/2) = (1 + sin φ)/(1 − sin φ)`, the shear
+    /// envelope in principal stresses (Jaeger, Cook & Zimmerman 2007, Eq. 4.4); 4.60 for
+    /// φ = 40°.
+    ///
+    /// ```
+    /// use iksph::failure::MohrCoulomb;
+    /// let mc = MohrCoulomb::new(5.95e6, 40f64.to_radians(), 2e6).unwrap();
+    /// assert!((mc.confined_strength(10e6) - (25.52e6 + 4.599e6 * 10.0)).abs() < 0.02e6);
+    /// ```
+    pub fn confined_strength(&self, sigma3: f64) -> f64 {
+        self.two_c_sqrt_n + self.n * sigma3
+    }
     /// Cohesion c \[Pa\].
     pub fn cohesion(&self) -> f64 {
         self.cohesion

@@ -60,6 +60,7 @@
 pub mod accuracy;
 pub mod boundary;
 pub mod checkpoint;
+pub mod confinement;
 pub mod coupling;
 pub mod cracks;
 pub mod damage;
@@ -70,6 +71,7 @@ pub mod failure;
 pub mod files;
 pub mod fissure;
 pub mod heterogeneity;
+pub mod in_situ;
 pub mod kernel;
 pub mod loading;
 pub mod material;

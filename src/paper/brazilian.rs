@@ -79,6 +79,7 @@ impl Brazilian {
     pub fn build_with_coupling<C: Coupling>(&self, coupling: C) -> Result<RockSim<C>> {
         platen_sim(
             self.specimen()?,
+            None,
             self.rock,
             (self.strength, self.crack_band),
             coupling,

@@ -40,6 +40,12 @@ pub struct Compression {
     /// Tensile softening over a crack band ([`paper_crack_band`](super::paper_crack_band) by
     /// default; `None`: tensile failure is instantaneous, the paper's method).
     pub crack_band: Option<CrackBand>,
+    /// Confining pressure σ3 ≥ 0 on the two sides \[Pa\] (issue 17; 0: uniaxial). With σ3 > 0
+    /// the specimen starts in the isotropic in-plane stress −σ3 (σ_zz = −2νσ3, plane strain),
+    /// held by the platens (which start from rest over their ramp) and by a
+    /// [`Confinement`](crate::confinement::Confinement) of σ3 on the left and right faces, so
+    /// the platens' axial stress reads σ1 directly.
+    pub confining_pressure: f64,
 }
 
 impl Compression {
@@ -56,12 +62,19 @@ impl Compression {
             platen_speed: 0.75 * height,
             viscosity: (0.3, 0.3),
             crack_band: Some(super::paper_crack_band()),
+            confining_pressure: 0.0,
         }
     }
 
     /// Intact 50 × 100 mm specimen: the UCS reference (Mohr–Coulomb: 25.52 MPa).
     pub fn intact(dx: f64) -> Self {
         Self::base("intact_ucs", 0.05, 0.1, dx)
+    }
+
+    /// The intact specimen in a biaxial (plane-strain "triaxial") test at confinement σ3 \[Pa\]
+    /// (issue 17): the strength envelope's reference, `σ1 = UCS + σ3 tan²(45° + φ/2)`.
+    pub fn biaxial(dx: f64, sigma3: f64) -> Self {
+        Self::base("biaxial", 0.05, 0.1, dx).confined(sigma3)
     }
 
     /// Specimen (1), paper Fig. 4–5: 50 × 100 mm, one 15 mm flaw at 45° through the centre.
@@ -116,6 +129,14 @@ impl Compression {
         s
     }
 
+    /// The same test under a confining pressure σ3 \[Pa\] on the two sides (a biaxial,
+    /// plane-strain "triaxial" test; issue 17). Mohr–Coulomb's peak is then
+    /// `σ1 = UCS + σ3 tan²(45° + φ/2)` ([`MohrCoulomb::confined_strength`]).
+    pub fn confined(mut self, sigma3: f64) -> Self {
+        self.confining_pressure = sigma3;
+        self
+    }
+
     /// One P-wave transit time H/c_P \[s\].
     pub fn transit_time(&self) -> f64 {
         self.height / self.rock.p_wave_speed()
@@ -153,8 +174,23 @@ impl Compression {
     /// Build the simulation of this test around a specimen you prepared yourself (for example
     /// [`Compression::specimen`] reordered, or with extra fissures), with `coupling`.
     pub fn build_from<C: Coupling>(&self, specimen: Specimen, coupling: C) -> Result<RockSim<C>> {
+        let s3 = crate::error::non_negative("confining_pressure", self.confining_pressure)?;
+        let (specimen, confinement) = if s3 > 0.0 {
+            let field = crate::in_situ::InSitu::uniform(-s3, -s3, 0.0)?;
+            let faces = [
+                crate::confinement::Face::Left,
+                crate::confinement::Face::Right,
+            ];
+            (
+                specimen.with_in_situ(&field, self.rock.poisson_ratio()),
+                Some(crate::confinement::Confinement::new(s3, &faces)?),
+            )
+        } else {
+            (specimen, None)
+        };
         platen_sim(
             specimen,
+            confinement,
             self.rock,
             (self.strength, self.crack_band),
             coupling,

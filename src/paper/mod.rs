@@ -99,6 +99,7 @@ pub const H_OVER_DX: f64 = 1.2;
 /// (α, β) and crack contact.
 fn platen_sim<C: crate::coupling::Coupling>(
     specimen: Specimen,
+    confinement: Option<crate::confinement::Confinement>,
     rock: Elastic,
     (strength, crack_band): (MohrCoulomb, Option<CrackBand>),
     coupling: C,
@@ -118,6 +119,9 @@ fn platen_sim<C: crate::coupling::Coupling>(
         ));
     if let Some(band) = crack_band {
         b = b.crack_band(band);
+    }
+    if let Some(c) = confinement {
+        b = b.confinement(c);
     }
     b.build()
 }

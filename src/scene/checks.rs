@@ -94,6 +94,7 @@ fn field_of(name: &str) -> Option<&'static str> {
         "platen_speed" => "platens.speed_m_s",
         "ramp_time" => "platens.ramp_s",
         "platen_gap" => "platens.top_y_m",
+        "pressure_pa" => "confinement.pressure_pa",
         "time_step" => "time.step_s",
         "courant" => "time.courant",
         _ => return None,

@@ -94,6 +94,9 @@ where
     if let Some(w) = b.weibull {
         builder = builder.strength_heterogeneity(w);
     }
+    if let Some(c) = &b.confinement {
+        builder = builder.confinement(c.clone());
+    }
     for w in &b.walls {
         builder = builder.wall(w.clone());
     }

@@ -3,9 +3,9 @@
 
 use super::Scene;
 use super::spec::{
-    ContactSpec, CriterionKind, EffectsSpec, EosKind, FailureSpec, FissureSpec, GravitySpec,
-    MaterialSpec, OutputSpec, PackingKind, PdsmSpec, PlatenSpec, Shape, Side, SpecimenSpec,
-    StopSpec, TimeSpec, ViscositySpec,
+    ConfinementSpec, ContactSpec, CriterionKind, EffectsSpec, EosKind, FailureSpec, FissureSpec,
+    GravitySpec, InSituSpec, MaterialSpec, OutputSpec, PackingKind, PdsmSpec, PlatenSpec, Shape,
+    Side, SpecimenSpec, StopSpec, TimeSpec, ViscositySpec,
 };
 use crate::coupling::CouplingKind;
 use crate::damage::CrackBand;
@@ -69,6 +69,8 @@ fn base_scene(name: &str, description: &str, specimen: SpecimenSpec) -> Scene {
         fissure_sets: Vec::new(),
         platens: None,
         gravity: None,
+        confinement: None,
+        in_situ: None,
         effects: EffectsSpec::default(),
         time: TimeSpec::default(),
         stop: StopSpec::default(),
@@ -117,6 +119,22 @@ fn compression_scene(c: &Compression, description: &str) -> Scene {
     s.effects.crack_contact = Some(ContactSpec { stiffness: 1.0 });
     s.stop.max_strain = Some(2e-3);
     s.stop.post_peak_fraction = Some(0.6);
+    let s3 = c.confining_pressure;
+    if s3 > 0.0 {
+        s.in_situ = Some(InSituSpec {
+            stress_xx_pa: Some(-s3),
+            stress_yy_pa: Some(-s3),
+            ..InSituSpec::default()
+        });
+        s.confinement = Some(ConfinementSpec {
+            pressure_pa: s3,
+            faces: vec![Side::Left, Side::Right],
+            ramp_s: None,
+        });
+        // The peak strain grows with σ1: keep the UCS's margin (2e-3 against 1.47e-3).
+        let ratio = c.strength.confined_strength(s3) / c.strength.uniaxial_compressive_strength();
+        s.stop.max_strain = Some(2e-3 * ratio);
+    }
     s
 }
 
@@ -140,6 +158,10 @@ pub(super) fn example(name: &str) -> Option<Scene> {
         "intact_ucs" => compression_scene(
             &Compression::intact(dx),
             "Intact 50 x 100 mm specimen: the UCS reference (Mohr-Coulomb 25.52 MPa).",
+        ),
+        "biaxial" => compression_scene(
+            &Compression::biaxial(1.25e-3, 5e6),
+            "Intact 50 x 100 mm specimen in a biaxial test: 5 MPa confinement on the sides, starting in its in-situ stress; Mohr-Coulomb peak 48.51 MPa.",
         ),
         "brazilian_disc" => brazilian_scene(),
         "jointed_slope" => slope_scene(),

@@ -227,14 +227,15 @@ impl Scene {
     }
 
     /// The starter scene of an example (`iksph new NAME`): `single_flaw`, `two_flaws`,
-    /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope` or `elastic_compression`.
+    /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope`, `elastic_compression` or
+    /// `biaxial`.
     /// `None` for another name.
     pub fn example(name: &str) -> Option<Self> {
         examples::example(name)
     }
 
     /// Names accepted by [`Scene::example`].
-    pub const EXAMPLES: [&'static str; 7] = [
+    pub const EXAMPLES: [&'static str; 8] = [
         "single_flaw",
         "two_flaws",
         "flaw_array",
@@ -242,5 +243,6 @@ impl Scene {
         "brazilian_disc",
         "jointed_slope",
         "elastic_compression",
+        "biaxial",
     ];
 }

@@ -39,6 +39,12 @@ pub struct Scene {
     /// Gravity, optionally ramped from zero as an overload factor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<GravitySpec>,
+    /// A confining pressure on named faces (issue 17; [`crate::confinement`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confinement: Option<ConfinementSpec>,
+    /// The initial (in-situ) stress (issue 17; [`crate::in_situ`]); absent: stress-free.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub in_situ: Option<InSituSpec>,
     /// Optional numerics; absent means off.
     #[serde(default)]
     pub effects: EffectsSpec,
@@ -53,19 +59,8 @@ pub struct Scene {
     pub output: OutputSpec,
 }
 
-/// A face of the specimen's bounding box.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    /// y = min.
-    Bottom,
-    /// y = max.
-    Top,
-    /// x = min.
-    Left,
-    /// x = max.
-    Right,
-}
+/// A face of the specimen's bounding box (`"bottom"`, `"top"`, `"left"`, `"right"`).
+pub use crate::confinement::Face as Side;
 
 /// Specimen shapes.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -352,6 +347,43 @@ pub struct GravitySpec {
     /// constant gravity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub overload_rate_per_s: Option<f64>,
+}
+
+/// `[confinement]`: a pressure on named faces that follows the deforming surface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConfinementSpec {
+    /// Pressure σ3 ≥ 0 \[Pa\] (compression-positive).
+    pub pressure_pa: f64,
+    /// Faces of the specimen's bounding box it acts on (not those held by platens or rollers).
+    pub faces: Vec<Side>,
+    /// Linear ramp from 0 \[s\] (default 0: the full pressure from the start, for a specimen
+    /// that starts in its `[in_situ]` stress).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_s: Option<f64>,
+}
+
+/// `[in_situ]`: either a uniform field (`stress_xx_pa`, `stress_yy_pa`, `stress_xy_pa`; absent
+/// components 0) or the lithostatic field of the material's weight under the scene's constant
+/// `[gravity]` (`k0`, optional `surface_y_m`). Tension-positive; σ_zz = ν(σ_xx + σ_yy).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InSituSpec {
+    /// Uniform σ_xx \[Pa\] (compression negative).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stress_xx_pa: Option<f64>,
+    /// Uniform σ_yy \[Pa\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stress_yy_pa: Option<f64>,
+    /// Uniform σ_xy \[Pa\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stress_xy_pa: Option<f64>,
+    /// Lithostatic: σ_xx = K0 σ_yy, σ_yy = −ρ g (y_s − y).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k0: Option<f64>,
+    /// Lithostatic: the ground surface y_s \[m\] (default: the specimen's top face).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_y_m: Option<f64>,
 }
 
 /// `[effects]`; an absent table means the effect is off.

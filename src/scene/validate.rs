@@ -98,6 +98,8 @@ pub struct Built {
     pub crack_band: Option<CrackBand>,
     /// Seeded Weibull strengths per particle.
     pub weibull: Option<crate::heterogeneity::Weibull>,
+    /// The confining pressure, if any.
+    pub confinement: Option<crate::confinement::Confinement>,
     /// Platens first (bottom, top), then rollers.
     pub walls: Vec<Wall>,
     /// The effects.
@@ -133,6 +135,10 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     }
     specimen.sort_spatially();
     let walls = walls(scene, &specimen, &rock, dx)?;
+    let confinement = confinement(scene)?;
+    if let Some(field) = in_situ(scene, &rock, specimen.bounds().1.y)? {
+        specimen = specimen.with_in_situ(&field, rock.poisson_ratio());
+    }
     let effects = effects(scene, strength.is_some())?;
     let time_step = time_step(scene, h_over_dx * dx, effects.signal_speed(&rock))?;
     let curve = curve(scene)?;
@@ -148,6 +154,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         nonlocal_failure: scene.failure.nonlocal,
         crack_band,
         weibull,
+        confinement,
         walls,
         effects,
         h_over_dx,
@@ -383,6 +390,102 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
         });
     }
     Ok(walls)
+}
+
+/// `[confinement]`: a pressure on faces that no platen or roller holds.
+fn confinement(scene: &Scene) -> Check<Option<crate::confinement::Confinement>> {
+    let Some(c) = &scene.confinement else {
+        return Ok(None);
+    };
+    let p = non_negative("confinement.pressure_pa", c.pressure_pa)?;
+    let ramp = non_negative("confinement.ramp_s", c.ramp_s.unwrap_or(0.0))?;
+    if c.faces.is_empty() {
+        return bad("confinement.faces", "name at least one face");
+    }
+    for (k, face) in c.faces.iter().enumerate() {
+        let field = format!("confinement.faces[{k}]");
+        if c.faces[..k].contains(face) {
+            return bad(field, format!("{} is listed twice", face.name()));
+        }
+        if scene.rollers.contains(face) {
+            return bad(
+                field,
+                format!("the {} face is held by a roller", face.name()),
+            );
+        }
+        if scene.platens.is_some() && matches!(face, Side::Bottom | Side::Top) {
+            return bad(
+                field,
+                format!("the {} face is held by a platen", face.name()),
+            );
+        }
+    }
+    let conf = crate::confinement::Confinement::new(p, &c.faces)
+        .and_then(|c| c.with_ramp(ramp))
+        .map_err(lib("confinement"))?;
+    Ok(Some(conf))
+}
+
+/// `[in_situ]`: a uniform field, or the lithostatic one of the material under constant gravity.
+fn in_situ(scene: &Scene, rock: &Elastic, top: f64) -> Check<Option<crate::in_situ::InSitu>> {
+    let Some(f) = &scene.in_situ else {
+        return Ok(None);
+    };
+    let uniform = [f.stress_xx_pa, f.stress_yy_pa, f.stress_xy_pa];
+    let Some(k0) = f.k0 else {
+        unused(
+            "in_situ.surface_y_m",
+            &f.surface_y_m,
+            "without in_situ.k0 (a uniform field has no surface)",
+        )?;
+        if uniform.iter().all(Option::is_none) {
+            return bad(
+                "in_situ",
+                "give stress_xx_pa / stress_yy_pa / stress_xy_pa (uniform) or k0 (lithostatic)",
+            );
+        }
+        let mut c = [0.0; 3];
+        for (v, (name, x)) in c.iter_mut().zip(
+            [
+                "in_situ.stress_xx_pa",
+                "in_situ.stress_yy_pa",
+                "in_situ.stress_xy_pa",
+            ]
+            .into_iter()
+            .zip(uniform),
+        ) {
+            *v = finite(name, x.unwrap_or(0.0))?;
+        }
+        return crate::in_situ::InSitu::uniform(c[0], c[1], c[2])
+            .map(Some)
+            .map_err(lib("in_situ"));
+    };
+    for (name, x) in [
+        ("in_situ.stress_xx_pa", f.stress_xx_pa),
+        ("in_situ.stress_yy_pa", f.stress_yy_pa),
+        ("in_situ.stress_xy_pa", f.stress_xy_pa),
+    ] {
+        unused(name, &x, "with in_situ.k0 (a lithostatic field)")?;
+    }
+    let k0 = non_negative("in_situ.k0", k0)?;
+    let g = match &scene.gravity {
+        Some(g) if g.overload_rate_per_s.is_none() && g.g_m_s2[0] == 0.0 && g.g_m_s2[1] < 0.0 => {
+            -g.g_m_s2[1]
+        }
+        _ => {
+            return bad(
+                "in_situ.k0",
+                "a lithostatic field needs constant gravity in −y ([gravity] g_m_s2 = [0, −g], no overload_rate_per_s)",
+            );
+        }
+    };
+    let surface = match f.surface_y_m {
+        Some(y) => finite("in_situ.surface_y_m", y)?,
+        None => top,
+    };
+    crate::in_situ::InSitu::lithostatic(rock.density(), g, surface, k0)
+        .map(Some)
+        .map_err(lib("in_situ"))
 }
 
 fn effects(scene: &Scene, failure: bool) -> Check<SceneEffects> {

@@ -44,6 +44,7 @@ struct Options {
     skin_over_h: f64,
     clump: Option<f64>,
     hourglass: f64,
+    confinement: Option<crate::confinement::Confinement>,
 }
 
 impl Simulation {
@@ -73,6 +74,7 @@ impl Simulation {
                 skin_over_h: 0.1,
                 clump: None,
                 hourglass: 0.0,
+                confinement: None,
             },
         }
     }
@@ -152,6 +154,15 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// Add a wall or platen (mirror ghosts or a dummy lattice: [`Wall::with_model`]).
     pub fn wall(mut self, wall: Wall) -> Self {
         self.options.walls.push(wall);
+        self
+    }
+    /// A confining pressure on named faces of the specimen's bounding box (issue 17,
+    /// [`crate::confinement`]): a follower load `p` on the outer particles of each face, normal
+    /// to the current surface. A face with fewer than two particles is refused at build
+    /// ([`Error::InvalidParameter`] naming `faces`). Off by default; off, it costs one branch
+    /// per step.
+    pub fn confinement(mut self, confinement: crate::confinement::Confinement) -> Self {
+        self.options.confinement = Some(confinement);
         self
     }
     /// Kernel-gradient correction (Bonet & Lok 1999; PHYSICS.md A.13): linear velocity fields
@@ -299,6 +310,10 @@ where
         }
         // Failure arrays only where something can fail or has failed.
         let fracture = F::ACTIVE || flagged > 0 || !sp.cuts.is_empty();
+        let confinement = match o.confinement {
+            Some(c) => crate::confinement::Chains::new(c, &sp.position, dx)?,
+            None => crate::confinement::Chains::default(),
+        };
         let (cut_offsets, cut_ids) = near_fissures(&sp.position, &sp.cuts, 2.5 * h);
         let (st, fr, de, ra) = arrays::<F, X>(
             sp.position,
@@ -373,6 +388,7 @@ where
             cut_ids,
             clump,
             n0: Vec::new(),
+            confinement,
         };
         if let (true, Some(w)) = (F::ACTIVE, o.weibull) {
             sim.fr.strength = if sp.area.is_empty() {

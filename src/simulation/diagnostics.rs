@@ -222,6 +222,15 @@ where
     pub fn walls(&self) -> &[Wall] {
         &self.walls
     }
+    /// The confinement ([`Builder::confinement`](super::Builder::confinement)), if any.
+    pub fn confinement(&self) -> Option<&crate::confinement::Confinement> {
+        self.confinement.spec()
+    }
+    /// The total force the confining pressure applied to each confined face at the last force
+    /// evaluation \[N/m\], pointing into the body (empty without a confinement).
+    pub fn confining_forces(&self) -> Vec<(crate::confinement::Face, Vector)> {
+        self.confinement.forces().collect()
+    }
     /// The current neighbour list (radius 2h + skin; built at the last rebuild).
     pub fn neighbour_list(&self) -> &NeighbourList {
         &self.nl
@@ -264,7 +273,7 @@ where
     /// Net internal force `Σ_i m_i a_i − Σ_walls (ghost forces)` of the last force evaluation
     /// \[N/m\]: zero to round-off when every pair term is antisymmetric (any symmetric mask,
     /// stress degradation), non-zero for the paper's row mask (PHYSICS.md B.3). Body forces from
-    /// effect `finish` hooks (gravity, Type I walls) are included.
+    /// effect `finish` hooks (gravity, Type I walls) and the confining pressure are included.
     pub fn net_internal_force(&self) -> Vector {
         let total = self
             .ra

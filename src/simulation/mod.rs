@@ -10,7 +10,8 @@
 //! 3. **particle pass**: EOS → p_i, signal speed c_i; P_i = σ_i/ρ_i² with σ = −pI + S; effect
 //!    `prepare`; then the dummies' stress terms;
 //! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts + dummies), XSPH,
-//!    wall reactions; effect `finish` (gravity, Type I boundaries);
+//!    wall reactions; effect `finish` (gravity, Type I boundaries); the confining pressure on
+//!    its faces' particles ([`Builder::confinement`]);
 //! 5. kick `v^{n+1/2} = v^{n−1/2} + ½(dt_{n−1} + dt_n) a^n`; velocity constraints;
 //! 6. **energy pass** (only with the energy equation);
 //! 7. **gradient pass** with v^{n+1/2} (the dummies' velocities from it): kernel correction B_i (optional), velocity gradient L_i,
@@ -171,6 +172,8 @@ pub struct Simulation<
     clump: Option<f64>,
     /// Neighbours within the support of each particle at build time.
     n0: Vec<u32>,
+    /// Confining pressure on named faces (inactive unless `Builder::confinement`).
+    confinement: crate::confinement::Chains,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -322,6 +325,14 @@ where
         clock.lap(&mut self.profile, |p| &mut p.particles);
         self.pass_momentum(t);
         self.update_reactions();
+        if self.confinement.active() {
+            self.confinement.apply(
+                t,
+                &self.st.position,
+                &self.de.mass,
+                &mut self.ra.acceleration,
+            );
+        }
         clock.lap(&mut self.profile, |p| &mut p.momentum);
         // Kick: v^{n+1/2} = v^{n-1/2} + ½(dt_{n-1} + dt_n) a^n (first step: ½ dt).
         let kick = 0.5 * (self.last_dt + dt);

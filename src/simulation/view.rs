@@ -64,6 +64,8 @@ pub trait SimulationView: Send {
     fn failure_times(&self) -> Option<&[f64]>;
     /// Walls with their displacements and reactions.
     fn walls(&self) -> &[Wall];
+    /// Forces of the confining pressure per face ([`Simulation::confining_forces`]).
+    fn confining_forces(&self) -> Vec<(crate::confinement::Face, Vector)>;
     /// Crack-band damage, `None` without a crack band ([`Simulation::damage`]).
     fn damage(&self) -> Option<&[f64]>;
     /// Energy the crack band has dissipated \[J/m\] ([`Simulation::fracture_dissipation`]).
@@ -149,6 +151,9 @@ where
     }
     fn walls(&self) -> &[Wall] {
         Simulation::walls(self)
+    }
+    fn confining_forces(&self) -> Vec<(crate::confinement::Face, Vector)> {
+        Simulation::confining_forces(self)
     }
     fn pressure(&self, i: usize) -> f64 {
         Simulation::pressure(self, i)

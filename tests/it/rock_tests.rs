@@ -1,0 +1,296 @@
+//! Issue 17: the confining pressure, the in-situ stress and the biaxial strength envelope.
+
+use iksph::Stress;
+use iksph::boundary::{Slip, Wall};
+use iksph::confinement::{Confinement, Face};
+use iksph::effects::Gravity;
+use iksph::in_situ::InSitu;
+use iksph::loading::LoadingOptions;
+use iksph::paper::{Compression, paper_rock};
+use iksph::prelude::*;
+use iksph::scene::Scene;
+
+const P: f64 = 5e6;
+
+/// A 50 × 100 mm elastic block at Δx 2.5 mm starting in the isotropic in-plane stress −p.
+fn hydrostatic_block() -> Specimen {
+    let rock = paper_rock();
+    let field = InSitu::uniform(-P, -P, 0.0).unwrap();
+    Specimen::rectangle(Vector::ZERO, Vector::new(0.05, 0.1), 2.5e-3)
+        .unwrap()
+        .with_in_situ(&field, rock.poisson_ratio())
+}
+
+/// Largest E_kin/E_strain while stepping to `t_end`, sampled every 20 steps.
+fn worst_kinetic_ratio(sim: &mut dyn SimulationView, t_end: f64) -> f64 {
+    let mut worst = 0.0f64;
+    while sim.time() < t_end {
+        sim.run_steps(20).unwrap();
+        worst = worst.max(sim.kinetic_energy() / sim.strain_energy());
+    }
+    worst
+}
+
+#[test]
+fn confinement_holds_a_block_in_its_in_situ_stress() {
+    let rock = paper_rock();
+    let (lo, hi) = (Vector::ZERO, Vector::new(0.05, 0.1));
+    let mut sim = Simulation::builder(hydrostatic_block())
+        .material(Material::elastic(rock))
+        .wall(Wall::new(lo, Vector::Y, Slip::Free))
+        .wall(Wall::new(hi, -Vector::Y, Slip::Free))
+        .confinement(Confinement::new(P, &[Face::Left, Face::Right]).unwrap())
+        .effects((ArtificialViscosity::new(0.3, 0.3).unwrap(),))
+        .build()
+        .unwrap();
+    sim.step().unwrap();
+    // Each side carries p times its length (40 particles of 2.5 mm), normal to the face.
+    for (face, f) in sim.confining_forces() {
+        let expect = match face {
+            Face::Left => Vector::new(P * 0.1, 0.0),
+            Face::Right => Vector::new(-P * 0.1, 0.0),
+            _ => unreachable!("only the sides are confined"),
+        };
+        assert!((f - expect).length() < 1e-9 * P * 0.1, "{face:?}: {f}");
+    }
+    // Issue 17: before any loading, E_kin stays below 1e-3 of the strain energy.
+    let transit = 0.1 / rock.p_wave_speed();
+    let worst = worst_kinetic_ratio(&mut sim, 20.0 * transit);
+    assert!(worst < 1e-3, "E_kin/E_strain reached {worst:.2e}");
+    // The interior holds −p; the outer column carries the boundary layer of a load on one row.
+    let (mut interior, mut outer) = (0.0f64, 0.0f64);
+    for (i, x) in SimulationView::positions(&sim).iter().enumerate() {
+        let s = sim.stress(i);
+        let err = (s.xx / -P - 1.0).abs().max((s.yy / -P - 1.0).abs());
+        if x.x > 0.01 && x.x < 0.04 && x.y > 0.01 && x.y < 0.09 {
+            interior = interior.max(err);
+        } else if x.x < 2e-3 || x.x > 0.048 {
+            outer = outer.max(err);
+        }
+    }
+    assert!(
+        interior < 0.02,
+        "interior stress off by {:.2} %",
+        interior * 100.0
+    );
+    assert!(outer < 0.2, "outer column off by {:.2} %", outer * 100.0);
+}
+
+#[test]
+fn the_confining_pressure_follows_a_rotating_surface() {
+    // A block in −p I, confined on all four faces, spinning as a rigid body at ω: the pressure
+    // keeps it in −p I and stays normal to the faces, so the force on the left face turns by
+    // ω t. With the gradient correction: the plain velocity gradient is not exact for a
+    // rotation at a free surface, and a plain block spinning at 100 rad/s turns its rotation
+    // into strain (ω falls to 14 rad/s in 2 ms, with or without the pressure).
+    let rock = paper_rock();
+    let omega = 100.0;
+    let c = Vector::new(0.025, 0.05);
+    let sp = hydrostatic_block().with_velocity(|x| {
+        let r = x - c;
+        Vector::new(-r.y, r.x) * omega
+    });
+    let all = [Face::Bottom, Face::Right, Face::Top, Face::Left];
+    let mut sim = Simulation::builder(sp)
+        .material(Material::elastic(rock))
+        .gradient_correction(true)
+        .confinement(Confinement::new(P, &all).unwrap())
+        .effects((ArtificialViscosity::new(0.3, 0.3).unwrap(),))
+        .build()
+        .unwrap();
+    sim.run_until(2e-3).unwrap();
+    let theta = omega * sim.time();
+    let forces = sim.confining_forces();
+    let left = forces.iter().find(|f| f.0 == Face::Left).unwrap().1;
+    let turned = left.y.atan2(left.x);
+    assert!(
+        (turned - theta).abs() < 0.01,
+        "left-face force at {turned:.4} rad, the body turned {theta:.4} rad"
+    );
+    assert!((left.length() / (P * 0.1) - 1.0).abs() < 0.01, "{left}");
+    let net = forces.iter().fold(Vector::ZERO, |a, f| a + f.1);
+    assert!(net.length() < 1e-3 * P * 0.1, "net confining force {net}");
+    // The interior still carries −p in both directions.
+    let mid = (0..sim.len())
+        .min_by(|&a, &b| {
+            let pa = (SimulationView::positions(&sim)[a] - c).length();
+            let pb = (SimulationView::positions(&sim)[b] - c).length();
+            pa.total_cmp(&pb)
+        })
+        .unwrap();
+    let s = sim.stress(mid);
+    assert!(
+        (s.xx / -P - 1.0).abs() < 0.05 && (s.yy / -P - 1.0).abs() < 0.05,
+        "{s:?}"
+    );
+}
+
+#[test]
+fn a_lithostatic_field_under_gravity_and_rollers_starts_in_equilibrium() {
+    // 40 particles across the height: the start-up transient (the discrete equilibrium at the
+    // free top surface and the corners is not the continuum's) peaks at 0.26 transits with
+    // E_kin/E_strain = 1.2e-3 at 20 particles and 2.6e-4 at 40 (K0 = 0.5).
+    let rock = paper_rock();
+    let (w, h, g) = (20.0, 10.0, 9.81);
+    for k0 in [0.5, 2.0] {
+        let field = InSitu::lithostatic(rock.density(), g, h, k0).unwrap();
+        let sp = Specimen::rectangle(Vector::ZERO, Vector::new(w, h), 0.25)
+            .unwrap()
+            .with_in_situ(&field, rock.poisson_ratio());
+        let mut sim = Simulation::builder(sp)
+            .material(Material::elastic(rock))
+            .wall(Wall::new(Vector::ZERO, Vector::Y, Slip::Free))
+            .wall(Wall::new(Vector::ZERO, Vector::X, Slip::Free))
+            .wall(Wall::new(Vector::new(w, 0.0), -Vector::X, Slip::Free))
+            .effects((
+                ArtificialViscosity::new(0.3, 0.3).unwrap(),
+                Gravity::new(Vector::new(0.0, -g)).unwrap(),
+            ))
+            .build()
+            .unwrap();
+        let worst = worst_kinetic_ratio(&mut sim, 20.0 * h / rock.p_wave_speed());
+        assert!(
+            worst < 1e-3,
+            "K0 = {k0}: E_kin/E_strain reached {worst:.2e}"
+        );
+        // Rows 2.5–7.5 m deep in the middle 10 m: each particle against −ρ g (h − y), then
+        // the mean and the largest row-to-row spread.
+        let (mut sum_yy, mut sum_xx, mut n, mut worst) = (0.0, 0.0, 0.0, 0.0f64);
+        for (k, x) in SimulationView::positions(&sim).iter().enumerate() {
+            if (x.x - 10.0).abs() < 5.0 && (x.y - 5.0).abs() < 2.5 {
+                let expect = -rock.density() * g * (h - x.y);
+                let s: Stress = sim.stress(k);
+                sum_yy += s.yy / expect;
+                sum_xx += s.xx / (k0 * expect);
+                n += 1.0;
+                worst = worst.max((s.yy / expect - 1.0).abs());
+            }
+        }
+        // Measured: means within 0.16 %; single particles ±6 % (an alternation from row to
+        // row, SPH's zero-energy mode, excited by the start-up transient).
+        assert!(worst < 0.1, "K0 = {k0}: a particle off by {:.1} %", worst * 100.0);
+        assert!((sum_yy / n - 1.0).abs() < 0.01, "K0 = {k0}: mean σ_yy/ρgd {}", sum_yy / n);
+        assert!((sum_xx / n - 1.0).abs() < 0.01, "K0 = {k0}: mean σ_xx/K0ρgd {}", sum_xx / n);
+    }
+}
+
+#[test]
+fn biaxial_peaks_follow_the_mohr_coulomb_line() {
+    // Coarse (Δx 2.5 mm, 800 particles): the envelope's intercept and slope. At the default
+    // 1.25 mm the four peaks lie within 2.8 % of the line (docs/rock-tests.md).
+    let opts = LoadingOptions {
+        snapshots: false,
+        max_strain: 1e-2,
+        ..LoadingOptions::default()
+    };
+    let mut peaks = Vec::new();
+    for s3 in [0.0, 10e6] {
+        let test = Compression::biaxial(2.5e-3, s3);
+        let (mut sim, _) = test.build().unwrap();
+        let rec = test.run(&mut sim, &opts, &mut |_| {}).unwrap();
+        let peak = rec.peak_sample().stress;
+        let mc = test.strength.confined_strength(s3);
+        assert!(
+            (peak / mc - 1.0).abs() < 0.06,
+            "σ3 = {s3}: peak {peak} against {mc}"
+        );
+        // Homogeneous and confined: it fails in shear, and only at the peak.
+        let first = rec.first_failure.expect("it fails");
+        assert_eq!(first.mode, FailureMode::Shear);
+        peaks.push(peak);
+    }
+    let slope = (peaks[1] - peaks[0]) / 10e6;
+    let n = Compression::intact(2.5e-3).strength.confined_strength(1.0)
+        - Compression::intact(2.5e-3)
+            .strength
+            .uniaxial_compressive_strength();
+    assert!(
+        (slope / n - 1.0).abs() < 0.05,
+        "slope {slope:.3} against tan²(45° + φ/2) = {n:.3}"
+    );
+}
+
+#[test]
+fn the_biaxial_scene_holds_its_in_situ_stress_until_the_platens_move() {
+    let mut s = Scene::example("biaxial").unwrap();
+    s.specimen.dx_m = 2.5e-3;
+    // Every particle starts at −σ3 in plane, ν(σ_xx + σ_yy) out of plane.
+    let st = Scene::example("biaxial")
+        .unwrap()
+        .confinement
+        .unwrap()
+        .pressure_pa;
+    assert_eq!(st, P);
+    let nu = paper_rock().poisson_ratio();
+    let sim = s.simulation().unwrap();
+    for i in 0..sim.len() {
+        let s = sim.stress(i);
+        assert!(
+            (s.xx + P).abs() < 1e-6 * P && (s.yy + P).abs() < 1e-6 * P,
+            "{s:?}"
+        );
+        assert!((s.zz + 2.0 * nu * P).abs() < 1e-6 * P, "{s:?}");
+    }
+}
+
+/// A change to a scene.
+type Edit<'a> = &'a dyn Fn(&mut Scene);
+
+#[test]
+fn confinement_and_in_situ_fields_are_checked_by_name() {
+    let base = Scene::example("biaxial").unwrap();
+    let err = |f: &dyn Fn(&mut Scene)| {
+        let mut s = base.clone();
+        s.specimen.dx_m = 2.5e-3;
+        f(&mut s);
+        s.build().err().map(|e| e.to_string()).unwrap_or_default()
+    };
+    let cases: [(Edit, &str); 8] = [
+        (
+            &|s| s.confinement.as_mut().unwrap().pressure_pa = -1.0,
+            "confinement.pressure_pa",
+        ),
+        (
+            &|s| s.confinement.as_mut().unwrap().ramp_s = Some(f64::NAN),
+            "confinement.ramp_s",
+        ),
+        (
+            &|s| s.confinement.as_mut().unwrap().faces = vec![],
+            "confinement.faces",
+        ),
+        (
+            &|s| s.confinement.as_mut().unwrap().faces = vec![Face::Left, Face::Left],
+            "confinement.faces[1]",
+        ),
+        (
+            &|s| s.confinement.as_mut().unwrap().faces = vec![Face::Top],
+            "confinement.faces[0]",
+        ),
+        (
+            &|s| s.in_situ.as_mut().unwrap().k0 = Some(0.5),
+            "in_situ.stress_xx_pa",
+        ),
+        (
+            &|s| {
+                s.in_situ = Some(iksph::scene::InSituSpec {
+                    k0: Some(0.5),
+                    ..Default::default()
+                })
+            },
+            "in_situ.k0",
+        ),
+        (
+            &|s| s.in_situ.as_mut().unwrap().stress_xy_pa = Some(f64::INFINITY),
+            "in_situ.stress_xy_pa",
+        ),
+    ];
+    for (k, (f, field)) in cases.iter().enumerate() {
+        let e = err(f);
+        assert!(e.contains(field), "case {k}: expected {field} in {e:?}");
+    }
+    // The messages say what is wrong.
+    assert!(err(&|s| s.confinement.as_mut().unwrap().faces = vec![Face::Top]).contains("platen"));
+    let mut s = base.clone();
+    s.in_situ = Some(Default::default());
+    assert!(s.build().unwrap_err().to_string().contains("stress_xx_pa"));
+}
