@@ -46,7 +46,7 @@ fn scene(dx: f64, s3: f64) -> Scene {
     s.specimen.dx_m = dx;
     let ucs_margin = 2e-3;
     if s3 > 0.0 {
-        s.confinement.as_mut().expect("confined").pressure_pa = s3;
+        s.confinement.as_mut().expect("confined").pressure_pa = Some(s3);
         let field = s.in_situ.as_mut().expect("in-situ stress");
         field.stress_xx_pa = Some(-s3);
         field.stress_yy_pa = Some(-s3);

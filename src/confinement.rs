@@ -11,7 +11,9 @@
 //!
 //! the pressure times the inward normal of its tributary chord (at the two ends of a chain the
 //! one segment to the neighbour, whole: the end particle also carries the half cell out to the
-//! corner). On an undeformed face of N particles at spacing Δx the forces add up to `p N Δx`,
+//! corner). A far-field stress σ_b instead of a pressure ([`Confinement::stress`], to hold an
+//! anisotropic in-situ field) gives the traction of σ_b on the same chord,
+//! `f_k = −σ_b · J (x_{k+1} − x_{k−1}) / 2` (σ_b = −p I is the pressure). On an undeformed face of N particles at spacing Δx the forces add up to `p N Δx`,
 //! the face's length times p; as the face bulges, shortens or tilts the chords follow it, so the
 //! load stays a pressure normal to the current surface (a follower load, as a membrane or a
 //! fluid applies it). The force enters the particle's acceleration after the pair sums, like
@@ -66,12 +68,32 @@ impl Face {
 /// assert_eq!(c.pressure_at(0.5e-3), 2.5e6);
 /// assert_eq!(c.pressure_at(2e-3), 5e6);
 /// assert!(Confinement::new(-1.0, &[Face::Left]).is_err());
+/// // An anisotropic far field, σ_xx = −2, σ_yy = −4 MPa, on all four faces:
+/// let all = [Face::Bottom, Face::Right, Face::Top, Face::Left];
+/// let c = Confinement::stress(-2e6, -4e6, 0.0, &all).unwrap();
+/// assert_eq!(c.pressure(), 3e6);
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Confinement {
-    pressure: f64,
+    /// The boundary stress σ_b (xx, yy, xy), tension-positive \[Pa\]; −p I for a pressure.
+    stress: [f64; 3],
     faces: Vec<Face>,
     ramp_time: f64,
+}
+
+fn check_faces(faces: &[Face]) -> Result<()> {
+    let twice = faces
+        .iter()
+        .enumerate()
+        .any(|(k, f)| faces[..k].contains(f));
+    if faces.is_empty() || twice {
+        return Err(Error::InvalidParameter {
+            name: "faces",
+            value: faces.len() as f64,
+            reason: "name at least one face of the bounding box, each at most once",
+        });
+    }
+    Ok(())
 }
 
 impl Confinement {
@@ -82,20 +104,34 @@ impl Confinement {
     /// [`Error::InvalidParameter`] naming `pressure_pa` (negative or not finite) or `faces`
     /// (empty, or a face named twice: the value is the number of faces given).
     pub fn new(pressure_pa: f64, faces: &[Face]) -> Result<Self> {
-        let pressure = non_negative("pressure_pa", pressure_pa)?;
-        let twice = faces
-            .iter()
-            .enumerate()
-            .any(|(k, f)| faces[..k].contains(f));
-        if faces.is_empty() || twice {
-            return Err(Error::InvalidParameter {
-                name: "faces",
-                value: faces.len() as f64,
-                reason: "name at least one face of the bounding box, each at most once",
-            });
-        }
+        let p = non_negative("pressure_pa", pressure_pa)?;
+        check_faces(faces)?;
         Ok(Self {
-            pressure,
+            stress: [-p, -p, 0.0],
+            faces: faces.to_vec(),
+            ramp_time: 0.0,
+        })
+    }
+    /// The traction of a far-field stress σ_b = (xx, yy, xy) \[Pa\] (tension-positive) on
+    /// `faces`, following the surface: what holds a body in a uniform anisotropic in-situ
+    /// stress (`Confinement::stress(−K0 S, −S, 0, …)`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `boundary_stress` (a component not finite) or
+    /// `faces`.
+    pub fn stress(xx: f64, yy: f64, xy: f64, faces: &[Face]) -> Result<Self> {
+        for v in [xx, yy, xy] {
+            if !v.is_finite() {
+                return Err(Error::InvalidParameter {
+                    name: "boundary_stress",
+                    value: v,
+                    reason: "stress components must be finite",
+                });
+            }
+        }
+        check_faces(faces)?;
+        Ok(Self {
+            stress: [xx, yy, xy],
             faces: faces.to_vec(),
             ramp_time: 0.0,
         })
@@ -109,18 +145,28 @@ impl Confinement {
         self.ramp_time = non_negative("ramp_time", ramp_time)?;
         Ok(self)
     }
-    /// The pressure at time t \[Pa\].
+    /// The ramp factor at time t, in \[0, 1\].
     #[inline]
-    pub fn pressure_at(&self, t: f64) -> f64 {
+    fn ramp(&self, t: f64) -> f64 {
         if self.ramp_time > 0.0 && t < self.ramp_time {
-            self.pressure * (t / self.ramp_time)
+            t / self.ramp_time
         } else {
-            self.pressure
+            1.0
         }
     }
-    /// The full pressure \[Pa\].
+    /// The pressure at time t \[Pa\] (for a boundary stress: minus its in-plane mean).
+    #[inline]
+    pub fn pressure_at(&self, t: f64) -> f64 {
+        self.pressure() * self.ramp(t)
+    }
+    /// The full pressure \[Pa\] (for a boundary stress: minus its in-plane mean).
     pub fn pressure(&self) -> f64 {
-        self.pressure
+        -0.5 * (self.stress[0] + self.stress[1])
+    }
+    /// The full boundary stress σ_b = (xx, yy, xy) \[Pa\], tension-positive (−p I for a
+    /// pressure).
+    pub fn boundary_stress(&self) -> [f64; 3] {
+        self.stress
     }
     /// The confined faces.
     pub fn faces(&self) -> &[Face] {
@@ -209,7 +255,8 @@ impl Chains {
         let Some(spec) = &self.spec else {
             return;
         };
-        let p = spec.pressure_at(t);
+        let r = spec.ramp(t);
+        let [sxx, syy, sxy] = spec.stress.map(|c| c * r);
         for ((_, ids), total) in self.chains.iter().zip(&mut self.force) {
             *total = Vector::ZERO;
             let n = ids.len();
@@ -218,7 +265,9 @@ impl Chains {
                 let chord = x[b as usize] - x[a as usize];
                 // Interior: half the chord over k−1..k+1; ends: the one segment, whole.
                 let weight = if k == 0 || k == n - 1 { 1.0 } else { 0.5 };
-                let f = Vector::new(-chord.y, chord.x) * (p * weight);
+                // −σ_b · (inward normal × length) = σ_b · (outward normal × length).
+                let out = Vector::new(chord.y, -chord.x) * weight;
+                let f = Vector::new(sxx * out.x + sxy * out.y, sxy * out.x + syy * out.y);
                 let i = ids[k] as usize;
                 accel[i] += f / mass[i];
                 *total += f;

@@ -77,6 +77,7 @@ pub mod loading;
 pub mod material;
 mod math;
 pub mod neighbour;
+pub mod opening;
 pub mod paper;
 pub mod physics;
 #[cfg(feature = "report")]

@@ -198,20 +198,7 @@ impl Specimen {
     /// ```
     pub fn polygon(vertices: &[Vector], dx: f64) -> Result<Self> {
         positive("dx", dx)?;
-        if vertices.len() < 3 {
-            return Err(Error::InvalidParameter {
-                name: "polygon_vertices",
-                value: vertices.len() as f64,
-                reason: "a polygon needs at least 3 vertices",
-            });
-        }
-        if let Some(i) = vertices.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NonFiniteInput {
-                name: "polygon_vertex",
-                index: i,
-            });
-        }
-        check_simple(vertices)?;
+        check_polygon(vertices)?;
         let (lo, hi) = vertices.iter().fold(
             (
                 Vector::splat(f64::INFINITY),
@@ -771,6 +758,24 @@ fn check_simple(v: &[Vector]) -> Result<()> {
         return Err(Error::DegeneratePolygon { area: area.abs() });
     }
     Ok(())
+}
+
+/// At least 3 finite vertices, no two edges crossing.
+pub(crate) fn check_polygon(vertices: &[Vector]) -> Result<()> {
+    if vertices.len() < 3 {
+        return Err(Error::InvalidParameter {
+            name: "polygon_vertices",
+            value: vertices.len() as f64,
+            reason: "a polygon needs at least 3 vertices",
+        });
+    }
+    if let Some(i) = vertices.iter().position(|v| !v.is_finite()) {
+        return Err(Error::NonFiniteInput {
+            name: "polygon_vertex",
+            index: i,
+        });
+    }
+    check_simple(vertices)
 }
 
 /// Even–odd point-in-polygon test.

@@ -251,6 +251,81 @@ impl Hole {
         })
     }
 
+    /// The same hole opened in an **in-situ field** held by the library's rock-test parts
+    /// (issue 17): a square block of half-width `half_width_over_a · a` (square lattice,
+    /// centred on the hole), given the in-situ stress σ_xx = −K0 S, σ_yy = −S
+    /// ([`InSitu`](crate::in_situ::InSitu)), held on its four faces by that stress's traction
+    /// ([`Confinement::stress`](crate::confinement::Confinement::stress)), with the hole cut
+    /// out at the start ([`Opening::circle`](crate::opening::Opening::circle): a staircase
+    /// wall, whatever `packing` says) — an instantaneous excavation — and dynamic relaxation
+    /// (γ = c_P/L) for 20 L/c_P. Any K0 ≥ 0. The errors are against Kirsch's infinite plate, so
+    /// they include the finite block's (of order (a/L)²); `operator_wall_error` is not
+    /// measured (NaN).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a/Δx < 4, K0 < 0 or a half-width below 2a; the
+    /// simulation's errors.
+    pub fn run_in_situ(&self, half_width_over_a: f64) -> Result<HoleOutcome> {
+        if self.radius_over_dx.is_nan() || self.radius_over_dx < 4.0 {
+            return Err(Error::InvalidParameter {
+                name: "radius_over_dx",
+                value: self.radius_over_dx,
+                reason: "needs at least 4 particles across the radius",
+            });
+        }
+        crate::error::non_negative("k0", self.k0)?;
+        if half_width_over_a.is_nan() || half_width_over_a < 2.0 {
+            return Err(Error::InvalidParameter {
+                name: "half_width_over_a",
+                value: half_width_over_a,
+                reason: "the block must be at least 2 radii wide on each side",
+            });
+        }
+        match self.knobs.kernel {
+            KernelChoice::CubicSpline => self.run_in_situ_with(CubicSpline, half_width_over_a),
+            KernelChoice::WendlandC2 => self.run_in_situ_with(WendlandC2, half_width_over_a),
+        }
+    }
+
+    fn run_in_situ_with<K: Kernel>(
+        &self,
+        kernel: K,
+        half_width_over_a: f64,
+    ) -> Result<HoleOutcome> {
+        use crate::confinement::{Confinement, Face};
+        let clock = Instant::now();
+        let m = crate::paper::paper_rock();
+        let (a, dx) = (self.radius(), self.knobs.dx);
+        let s_far = 1e6;
+        let (px, py) = (-self.k0 * s_far, -s_far);
+        let l = (half_width_over_a * a / dx).ceil() * dx;
+        let mut sp = Specimen::rectangle(Vector::splat(-l), Vector::splat(2.0 * l), dx)?;
+        sp.excavate(&crate::opening::Opening::circle(Vector::ZERO, a)?)?;
+        let field = crate::in_situ::InSitu::uniform(px, py, 0.0)?;
+        let sp = sp.with_in_situ(&field, m.poisson_ratio());
+        let all = [Face::Bottom, Face::Right, Face::Top, Face::Left];
+        let c = m.p_wave_speed();
+        let mut sim = super::builder(kernel, sp, &self.knobs, m)
+            .confinement(Confinement::stress(px, py, 0.0, &all)?)
+            .effects((Damping::new(c / l)?,))
+            .build()?;
+        sim.run_until(20.0 * l / c)?;
+        let x0 = crate::SimulationView::initial_positions(&sim).to_vec();
+        let stress: Vec<Stress> = (0..x0.len()).map(|i| sim.stress(i)).collect();
+        let (wall_error, crown_error, profile_error) =
+            self.errors(&x0, |i| hoop(&stress[i], x0[i]), (px, py));
+        Ok(HoleOutcome {
+            wall_error,
+            crown_error,
+            profile_error,
+            operator_wall_error: f64::NAN,
+            kinetic_ratio: sim.kinetic_energy() / sim.strain_energy(),
+            particles: x0.len(),
+            steps: sim.steps(),
+            seconds: clock.elapsed().as_secs_f64(),
+        })
+    }
+
     /// (wall, crown, profile) errors of the hoop stresses `s(i)` at the reference positions.
     fn errors(
         &self,

@@ -6,13 +6,13 @@
 //! artificial stress (it needs W per pair and a per-particle scratch) and XSPH (W per pair and
 //! a position-velocity array): 4 × 2 × 2 = 16 simulation types. What is chosen at run time, as an
 //! `Option` effect: artificial viscosity and crack contact (pair terms only; when absent, one
-//! predictable branch per pair) and gravity (one branch per particle). Measured with
+//! predictable branch per pair), gravity and damping (one branch per particle each). Measured with
 //! `cargo bench -p iksph-benches --bench scene`.
 
 use super::SceneEos;
 use super::validate::Built;
 use crate::coupling::{Coupling, CouplingKind, PairMask, RowMask, StressDegradation};
-use crate::effects::{ArtificialViscosity, CrackContact, Effect, Gravity};
+use crate::effects::{ArtificialViscosity, CrackContact, Damping, Effect, Gravity};
 use crate::failure::{FailureCriterion, NoFailure};
 use crate::kernel::CubicSpline;
 use crate::material::Material;
@@ -24,14 +24,15 @@ use crate::simulation::{Simulation, SimulationView};
 pub type SceneSim<F, C, X> = Simulation<CubicSpline, SceneEos, F, CellList, C, X>;
 
 /// The effects tuple of a scene with artificial stress `S` and XSPH `P` (each the effect or
-/// `()`): viscosity, artificial stress, crack contact, XSPH, gravity, in the order their pair
-/// terms are summed.
+/// `()`): viscosity, artificial stress, crack contact, XSPH, gravity, damping, in the order
+/// their terms are summed.
 type Effects<S, P> = (
     Option<ArtificialViscosity>,
     S,
     Option<CrackContact>,
     P,
     Option<Gravity>,
+    Option<Damping>,
 );
 
 /// Build the simulation of a checked scene.
@@ -79,7 +80,7 @@ where
     P: Effect + 'static,
 {
     let e = &b.effects;
-    let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity);
+    let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity, e.damping);
     let mut builder = Simulation::builder(b.specimen.clone())
         .material(Material::new(b.eos, b.rock.shear_modulus(), f)?)
         .coupling(c)

@@ -67,6 +67,7 @@ fn base_scene(name: &str, description: &str, specimen: SpecimenSpec) -> Scene {
         pdsm: PdsmSpec::default(),
         fissures: Vec::new(),
         fissure_sets: Vec::new(),
+        openings: Vec::new(),
         platens: None,
         gravity: None,
         confinement: None,
@@ -127,7 +128,8 @@ fn compression_scene(c: &Compression, description: &str) -> Scene {
             ..InSituSpec::default()
         });
         s.confinement = Some(ConfinementSpec {
-            pressure_pa: s3,
+            pressure_pa: Some(s3),
+            hold_in_situ: false,
             faces: vec![Side::Left, Side::Right],
             ramp_s: None,
         });

@@ -33,6 +33,9 @@ pub struct Scene {
     /// Generated sets of parallel fissures.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fissure_sets: Vec<FissureSetSpec>,
+    /// Openings cut out before the run (issue 17; [`crate::opening`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub openings: Vec<OpeningSpec>,
     /// Two frictionless rigid platens on the bottom and top faces, closing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platens: Option<PlatenSpec>,
@@ -316,6 +319,59 @@ pub struct FissureSetSpec {
     pub region_max_m: Option<[f64; 2]>,
 }
 
+/// `[[openings]] shape`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OpeningShape {
+    /// `centre_m`, `radius_m`.
+    Circle,
+    /// `centre_m`, `semi_axes_m` = \[a, b\], `angle_deg` of the a axis (default 0).
+    Ellipse,
+    /// `vertices_m`.
+    Polygon,
+    /// The arched tunnel profile: `centre_m` (of the crown's arch, on the springline),
+    /// `radius_m`, `wall_height_m` (side walls below the springline).
+    Horseshoe,
+}
+
+impl OpeningShape {
+    /// The shape's name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            OpeningShape::Circle => "circle",
+            OpeningShape::Ellipse => "ellipse",
+            OpeningShape::Polygon => "polygon",
+            OpeningShape::Horseshoe => "horseshoe",
+        }
+    }
+}
+
+/// `[[openings]]`: a region whose particles are removed before the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OpeningSpec {
+    /// `circle`, `ellipse`, `polygon` or `horseshoe`.
+    pub shape: OpeningShape,
+    /// Centre \[m\] (circle, ellipse, horseshoe).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre_m: Option<[f64; 2]>,
+    /// Radius \[m\] (circle; horseshoe: the crown's arch).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Semi-axes a, b \[m\] (ellipse).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub semi_axes_m: Option<[f64; 2]>,
+    /// Direction of the a axis from +x \[°\] (ellipse; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
+    /// Vertices \[m\] (polygon).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// Side walls below the springline \[m\] (horseshoe).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_height_m: Option<f64>,
+}
+
 /// `[platens]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -353,8 +409,13 @@ pub struct GravitySpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConfinementSpec {
-    /// Pressure σ3 ≥ 0 \[Pa\] (compression-positive).
-    pub pressure_pa: f64,
+    /// Pressure σ3 ≥ 0 \[Pa\] (compression-positive); or `hold_in_situ`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_pa: Option<f64>,
+    /// Instead of a pressure, the traction of the uniform `[in_situ]` stress on each face
+    /// (what holds an anisotropic field, K0 ≠ 1).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub hold_in_situ: bool,
     /// Faces of the specimen's bounding box it acts on (not those held by platens or rollers).
     pub faces: Vec<Side>,
     /// Linear ramp from 0 \[s\] (default 0: the full pressure from the start, for a specimen
@@ -409,6 +470,10 @@ pub struct EffectsSpec {
     /// default off; `Builder::corrected_momentum`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub corrected_momentum: bool,
+    /// Velocity damping γ \[1/s\], `a −= γ v` (dynamic relaxation to a static state; default
+    /// off; [`crate::effects::Damping`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_per_s: Option<f64>,
 }
 
 /// Viscosity coefficients.

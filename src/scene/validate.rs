@@ -59,6 +59,8 @@ pub struct SceneEffects {
     pub crack_contact: Option<CrackContact>,
     /// Gravity.
     pub gravity: Option<Gravity>,
+    /// Velocity damping (dynamic relaxation).
+    pub damping: Option<crate::effects::Damping>,
     /// Bonet–Lok kernel gradient correction.
     pub gradient_correction: bool,
     /// The corrected gradient in the momentum equation too.
@@ -132,6 +134,13 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
     if specimen.is_empty() {
         return bad("specimen", "holds no particles after PDSM");
+    }
+    for (k, o) in scene.openings.iter().enumerate() {
+        let field = format!("openings[{k}]");
+        let opening = opening(o, &field)?;
+        specimen
+            .excavate(&opening)
+            .map_err(|e| (field.clone(), e.to_string()))?;
     }
     specimen.sort_spatially();
     let walls = walls(scene, &specimen, &rock, dx)?;
@@ -392,12 +401,67 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
     Ok(walls)
 }
 
+/// One `[[openings]]` entry as the library's [`Opening`](crate::opening::Opening): the fields
+/// its shape needs, and none of the others.
+fn opening(o: &super::spec::OpeningSpec, field: &str) -> Check<crate::opening::Opening> {
+    use super::spec::OpeningShape as S;
+    use crate::opening::Opening;
+    let f = |name: &str| format!("{field}.{name}");
+    let why = format!("for shape = \"{}\"", o.shape.name());
+    let needs = |name: &str, v: &Option<f64>| -> Check<f64> {
+        required(&f(name), *v, &why).and_then(|x| finite(&f(name), x))
+    };
+    let used: [(&str, bool); 6] = [
+        ("centre_m", o.centre_m.is_some()),
+        ("radius_m", o.radius_m.is_some()),
+        ("semi_axes_m", o.semi_axes_m.is_some()),
+        ("angle_deg", o.angle_deg.is_some()),
+        ("vertices_m", o.vertices_m.is_some()),
+        ("wall_height_m", o.wall_height_m.is_some()),
+    ];
+    let wanted: &[&str] = match o.shape {
+        S::Circle => &["centre_m", "radius_m"],
+        S::Ellipse => &["centre_m", "semi_axes_m", "angle_deg"],
+        S::Polygon => &["vertices_m"],
+        S::Horseshoe => &["centre_m", "radius_m", "wall_height_m"],
+    };
+    for (name, given) in used {
+        if given && !wanted.contains(&name) {
+            return bad(f(name), format!("is not used {why}; remove it"));
+        }
+    }
+    let centre =
+        || -> Check<Vector> { point(&f("centre_m"), required(&f("centre_m"), o.centre_m, &why)?) };
+    let shape = match o.shape {
+        S::Circle => Opening::circle(centre()?, needs("radius_m", &o.radius_m)?),
+        S::Ellipse => {
+            let ab = required(&f("semi_axes_m"), o.semi_axes_m, &why)?;
+            let angle = o
+                .angle_deg
+                .map_or(Ok(0.0), |a| finite(&f("angle_deg"), a))?;
+            Opening::ellipse(centre()?, ab[0], ab[1], angle.to_radians())
+        }
+        S::Polygon => {
+            let v: Vec<Vector> = o.vertices_m.as_ref().map_or_else(
+                || bad(f("vertices_m"), format!("is required {why}")),
+                |v| v.iter().map(|p| point(&f("vertices_m"), *p)).collect(),
+            )?;
+            Opening::polygon(&v)
+        }
+        S::Horseshoe => Opening::horseshoe(
+            centre()?,
+            needs("radius_m", &o.radius_m)?,
+            needs("wall_height_m", &o.wall_height_m)?,
+        ),
+    };
+    shape.map_err(|e| (field.to_string(), e.to_string()))
+}
+
 /// `[confinement]`: a pressure on faces that no platen or roller holds.
 fn confinement(scene: &Scene) -> Check<Option<crate::confinement::Confinement>> {
     let Some(c) = &scene.confinement else {
         return Ok(None);
     };
-    let p = non_negative("confinement.pressure_pa", c.pressure_pa)?;
     let ramp = non_negative("confinement.ramp_s", c.ramp_s.unwrap_or(0.0))?;
     if c.faces.is_empty() {
         return bad("confinement.faces", "name at least one face");
@@ -420,9 +484,42 @@ fn confinement(scene: &Scene) -> Check<Option<crate::confinement::Confinement>> 
             );
         }
     }
-    let conf = crate::confinement::Confinement::new(p, &c.faces)
-        .and_then(|c| c.with_ramp(ramp))
-        .map_err(lib("confinement"))?;
+    let conf = match (c.pressure_pa, c.hold_in_situ) {
+        (Some(p), false) => crate::confinement::Confinement::new(
+            non_negative("confinement.pressure_pa", p)?,
+            &c.faces,
+        ),
+        (None, true) => {
+            let uniform = scene.in_situ.as_ref().filter(|f| f.k0.is_none());
+            let Some(f) = uniform else {
+                return bad(
+                    "confinement.hold_in_situ",
+                    "needs a uniform [in_situ] field (stress_xx_pa, stress_yy_pa, stress_xy_pa)",
+                );
+            };
+            let c0 = |v: Option<f64>| v.unwrap_or(0.0);
+            crate::confinement::Confinement::stress(
+                c0(f.stress_xx_pa),
+                c0(f.stress_yy_pa),
+                c0(f.stress_xy_pa),
+                &c.faces,
+            )
+        }
+        (Some(_), true) => {
+            return bad(
+                "confinement.pressure_pa",
+                "give either pressure_pa or hold_in_situ = true, not both",
+            );
+        }
+        (None, false) => {
+            return bad(
+                "confinement.pressure_pa",
+                "is required (or hold_in_situ = true)",
+            );
+        }
+    }
+    .and_then(|c| c.with_ramp(ramp))
+    .map_err(lib("confinement"))?;
     Ok(Some(conf))
 }
 
@@ -533,12 +630,20 @@ fn effects(scene: &Scene, failure: bool) -> Check<SceneEffects> {
             )
         }
     };
+    let damping = match ef.damping_per_s {
+        None => None,
+        Some(g) => Some(
+            crate::effects::Damping::new(positive("effects.damping_per_s", g)?)
+                .map_err(lib("effects.damping_per_s"))?,
+        ),
+    };
     Ok(SceneEffects {
         viscosity,
         artificial_stress,
         xsph,
         crack_contact,
         gravity,
+        damping,
         gradient_correction: ef.gradient_correction,
         corrected_momentum: ef.corrected_momentum,
     })

@@ -168,9 +168,21 @@ fn a_lithostatic_field_under_gravity_and_rollers_starts_in_equilibrium() {
         }
         // Measured: means within 0.16 %; single particles ±6 % (an alternation from row to
         // row, SPH's zero-energy mode, excited by the start-up transient).
-        assert!(worst < 0.1, "K0 = {k0}: a particle off by {:.1} %", worst * 100.0);
-        assert!((sum_yy / n - 1.0).abs() < 0.01, "K0 = {k0}: mean σ_yy/ρgd {}", sum_yy / n);
-        assert!((sum_xx / n - 1.0).abs() < 0.01, "K0 = {k0}: mean σ_xx/K0ρgd {}", sum_xx / n);
+        assert!(
+            worst < 0.1,
+            "K0 = {k0}: a particle off by {:.1} %",
+            worst * 100.0
+        );
+        assert!(
+            (sum_yy / n - 1.0).abs() < 0.01,
+            "K0 = {k0}: mean σ_yy/ρgd {}",
+            sum_yy / n
+        );
+        assert!(
+            (sum_xx / n - 1.0).abs() < 0.01,
+            "K0 = {k0}: mean σ_xx/K0ρgd {}",
+            sum_xx / n
+        );
     }
 }
 
@@ -220,7 +232,7 @@ fn the_biaxial_scene_holds_its_in_situ_stress_until_the_platens_move() {
         .confinement
         .unwrap()
         .pressure_pa;
-    assert_eq!(st, P);
+    assert_eq!(st, Some(P));
     let nu = paper_rock().poisson_ratio();
     let sim = s.simulation().unwrap();
     for i in 0..sim.len() {
@@ -247,7 +259,7 @@ fn confinement_and_in_situ_fields_are_checked_by_name() {
     };
     let cases: [(Edit, &str); 8] = [
         (
-            &|s| s.confinement.as_mut().unwrap().pressure_pa = -1.0,
+            &|s| s.confinement.as_mut().unwrap().pressure_pa = Some(-1.0),
             "confinement.pressure_pa",
         ),
         (
@@ -293,4 +305,218 @@ fn confinement_and_in_situ_fields_are_checked_by_name() {
     let mut s = base.clone();
     s.in_situ = Some(Default::default());
     assert!(s.build().unwrap_err().to_string().contains("stress_xx_pa"));
+}
+
+#[test]
+fn openings_remove_what_lies_inside_them() {
+    use iksph::opening::Opening;
+    let dx = 0.05;
+    let block =
+        || Specimen::rectangle(Vector::new(-5.0, -5.0), Vector::new(10.0, 10.0), dx).unwrap();
+    let (r, hw) = (2.0, 1.5);
+    let pi = std::f64::consts::PI;
+    for (opening, area) in [
+        (Opening::circle(Vector::ZERO, r).unwrap(), pi * r * r),
+        (
+            Opening::ellipse(Vector::ZERO, 3.0, 1.0, 0.3).unwrap(),
+            pi * 3.0,
+        ),
+        (
+            Opening::polygon(&[
+                Vector::new(-1.0, -1.0),
+                Vector::new(2.0, -1.0),
+                Vector::new(2.0, 1.0),
+                Vector::new(-1.0, 1.0),
+            ])
+            .unwrap(),
+            6.0,
+        ),
+        // Half a disc over a 2r × wall_height box.
+        (
+            Opening::horseshoe(Vector::ZERO, r, hw).unwrap(),
+            0.5 * pi * r * r + 2.0 * r * hw,
+        ),
+    ] {
+        let mut s = block();
+        let removed = s.excavate(&opening).unwrap() as f64 * dx * dx;
+        assert!(
+            (removed / area - 1.0).abs() < 0.02,
+            "{opening:?}: {removed} against {area}"
+        );
+        assert!(s.positions().iter().all(|&x| !opening.contains(x)));
+    }
+    // Bad shapes and an opening that takes everything are refused by name.
+    assert!(
+        Opening::circle(Vector::ZERO, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("radius")
+    );
+    assert!(
+        Opening::ellipse(Vector::ZERO, 1.0, -1.0, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("semi_axis")
+    );
+    assert!(
+        Opening::horseshoe(Vector::ZERO, 1.0, -1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("wall_height")
+    );
+    assert!(Opening::polygon(&[Vector::ZERO, Vector::X]).is_err());
+    let e = block()
+        .excavate(&Opening::circle(Vector::ZERO, 100.0).unwrap())
+        .unwrap_err();
+    assert!(e.to_string().contains("opening"), "{e}");
+}
+
+#[test]
+fn scene_openings_and_damping_are_checked_by_name() {
+    use iksph::scene::{OpeningShape, OpeningSpec};
+    let mut base = Scene::example("biaxial").unwrap();
+    base.specimen.dx_m = 2.5e-3;
+    let circle = OpeningSpec {
+        shape: OpeningShape::Circle,
+        centre_m: Some([0.025, 0.05]),
+        radius_m: Some(0.01),
+        semi_axes_m: None,
+        angle_deg: None,
+        vertices_m: None,
+        wall_height_m: None,
+    };
+    let mut s = base.clone();
+    s.openings = vec![circle.clone()];
+    let whole = base.build().unwrap().specimen.len();
+    let cut = s.build().unwrap().specimen.len();
+    let removed = (whole - cut) as f64 * 2.5e-3 * 2.5e-3;
+    let area = std::f64::consts::PI * 1e-4;
+    assert!(
+        (removed / area - 1.0).abs() < 0.1,
+        "{removed} against {area}"
+    );
+    // The TOML round trip is exact.
+    assert_eq!(Scene::parse(&s.to_toml(), "x").unwrap(), s);
+    let err = |o: OpeningSpec| {
+        let mut s = base.clone();
+        s.openings = vec![circle.clone(), o];
+        s.build().unwrap_err().to_string()
+    };
+    let e = err(OpeningSpec {
+        radius_m: None,
+        ..circle.clone()
+    });
+    assert!(
+        e.contains("openings[1].radius_m") && e.contains("required"),
+        "{e}"
+    );
+    let e = err(OpeningSpec {
+        vertices_m: Some(vec![[0.0, 0.0]]),
+        ..circle.clone()
+    });
+    assert!(
+        e.contains("openings[1].vertices_m") && e.contains("not used"),
+        "{e}"
+    );
+    let e = err(OpeningSpec {
+        radius_m: Some(1.0),
+        ..circle.clone()
+    });
+    assert!(
+        e.contains("openings[1]") && e.contains("every particle"),
+        "{e}"
+    );
+    let e = err(OpeningSpec {
+        shape: OpeningShape::Ellipse,
+        radius_m: None,
+        semi_axes_m: Some([0.01, 0.0]),
+        ..circle.clone()
+    });
+    assert!(e.contains("openings[1]") && e.contains("semi_axis"), "{e}");
+    let mut s = base.clone();
+    s.effects.damping_per_s = Some(-1.0);
+    assert!(
+        s.build()
+            .unwrap_err()
+            .to_string()
+            .contains("effects.damping_per_s")
+    );
+}
+
+#[test]
+fn hold_in_situ_keeps_an_anisotropic_field() {
+    // K0 = 0.5 on all four faces: the traction of the in-situ stress holds it.
+    let mut s = Scene::example("biaxial").unwrap();
+    s.specimen.dx_m = 2.5e-3;
+    s.platens = None;
+    s.failure = Default::default();
+    s.effects.crack_contact = None;
+    let f = s.in_situ.as_mut().unwrap();
+    f.stress_xx_pa = Some(-0.5 * P);
+    f.stress_yy_pa = Some(-P);
+    s.confinement = Some(iksph::scene::ConfinementSpec {
+        pressure_pa: None,
+        hold_in_situ: true,
+        faces: vec![Face::Bottom, Face::Right, Face::Top, Face::Left],
+        ramp_s: None,
+    });
+    s.stop = Default::default();
+    s.time.end_time_s = Some(20.0 * 0.1 / paper_rock().p_wave_speed());
+    let mut sim = s.simulation().unwrap();
+    let worst = worst_kinetic_ratio(sim.as_mut(), 20.0 * 0.1 / paper_rock().p_wave_speed());
+    assert!(worst < 1e-3, "E_kin/E_strain reached {worst:.2e}");
+    let forces = sim.confining_forces();
+    let get = |face: Face| forces.iter().find(|f| f.0 == face).unwrap().1;
+    assert!(
+        (get(Face::Left).x / (0.5 * P * 0.1) - 1.0).abs() < 1e-3,
+        "{forces:?}"
+    );
+    assert!(
+        (get(Face::Bottom).y / (P * 0.05) - 1.0).abs() < 1e-3,
+        "{forces:?}"
+    );
+    // Both together are refused, and holding needs a uniform field.
+    s.confinement.as_mut().unwrap().pressure_pa = Some(P);
+    assert!(s.build().unwrap_err().to_string().contains("not both"));
+    s.confinement.as_mut().unwrap().pressure_pa = None;
+    s.in_situ = None;
+    assert!(
+        s.build()
+            .unwrap_err()
+            .to_string()
+            .contains("confinement.hold_in_situ")
+    );
+}
+
+#[test]
+fn an_opening_cut_in_an_in_situ_field_settles_near_kirsch() {
+    // The parts together (in-situ stress, its traction on the faces, an opening, damping): a
+    // hole of 10 particles across the radius in a block 6 radii wide on each side. Measured:
+    // K0 = 0.5 wall −9.45 %, crown −30.7 %; at 20 particles across the radius +0.54 % and
+    // −17.1 % (docs/rock-tests.md). K0 = 2 is the same problem turned by 90° and doubled, so
+    // its wall and crown errors are K0 = 0.5's crown and wall.
+    use iksph::accuracy::{Hole, HolePacking};
+    let half = Hole::new(10.0, 0.5, HolePacking::Lattice)
+        .run_in_situ(6.0)
+        .unwrap();
+    let two = Hole::new(10.0, 2.0, HolePacking::Lattice)
+        .run_in_situ(6.0)
+        .unwrap();
+    for o in [&half, &two] {
+        assert!(
+            o.kinetic_ratio < 1e-8,
+            "not static: {:.1e}",
+            o.kinetic_ratio
+        );
+    }
+    // The largest concentration, −2.5 S at the side wall for K0 = 0.5.
+    assert!(half.wall_error.abs() < 0.15, "{half:?}");
+    assert!(
+        (half.wall_error - two.crown_error).abs() < 2e-3,
+        "{half:?} {two:?}"
+    );
+    assert!(
+        (half.crown_error - two.wall_error).abs() < 2e-3,
+        "{half:?} {two:?}"
+    );
 }
