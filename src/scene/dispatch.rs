@@ -49,9 +49,27 @@ pub(super) fn simulation(b: &Built) -> crate::Result<Box<dyn SimulationView>> {
     }
 }
 
+/// The failure criterion of a `[[regions]]` material, from its Mohr–Coulomb strength (`None`
+/// without a criterion).
+trait FromStrength: Sized {
+    fn of(strength: &Option<crate::failure::MohrCoulomb>) -> Self;
+}
+
+impl FromStrength for NoFailure {
+    fn of(_: &Option<crate::failure::MohrCoulomb>) -> Self {
+        NoFailure
+    }
+}
+
+impl FromStrength for crate::failure::MohrCoulomb {
+    fn of(strength: &Option<crate::failure::MohrCoulomb>) -> Self {
+        strength.expect("a region of a scene with a criterion has a strength")
+    }
+}
+
 fn stress<F, C>(b: &Built, f: F, c: C) -> crate::Result<Box<dyn SimulationView>>
 where
-    F: FailureCriterion + 'static,
+    F: FailureCriterion + FromStrength + 'static,
     C: Coupling,
 {
     match b.effects.artificial_stress {
@@ -62,7 +80,7 @@ where
 
 fn xsph<F, C, S>(b: &Built, f: F, c: C, s: S) -> crate::Result<Box<dyn SimulationView>>
 where
-    F: FailureCriterion + 'static,
+    F: FailureCriterion + FromStrength + 'static,
     C: Coupling,
     S: Effect + 'static,
 {
@@ -74,15 +92,19 @@ where
 
 fn build<F, C, S, P>(b: &Built, f: F, c: C, s: S, p: P) -> crate::Result<Box<dyn SimulationView>>
 where
-    F: FailureCriterion + 'static,
+    F: FailureCriterion + FromStrength + 'static,
     C: Coupling,
     S: Effect + 'static,
     P: Effect + 'static,
 {
     let e = &b.effects;
     let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity, e.damping);
+    let mut materials = vec![Material::new(b.eos, b.rock.shear_modulus(), f)?];
+    for (rock, eos, strength) in &b.regions {
+        materials.push(Material::new(*eos, rock.shear_modulus(), F::of(strength))?);
+    }
     let mut builder = Simulation::builder(b.specimen.clone())
-        .material(Material::new(b.eos, b.rock.shear_modulus(), f)?)
+        .materials(materials)
         .coupling(c)
         .nonlocal_failure(b.nonlocal_failure)
         .smoothing_ratio(b.h_over_dx)

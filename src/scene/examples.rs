@@ -68,6 +68,7 @@ fn base_scene(name: &str, description: &str, specimen: SpecimenSpec) -> Scene {
         fissures: Vec::new(),
         fissure_sets: Vec::new(),
         openings: Vec::new(),
+        regions: Vec::new(),
         platens: None,
         gravity: None,
         confinement: None,

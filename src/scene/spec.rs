@@ -36,6 +36,10 @@ pub struct Scene {
     /// Openings cut out before the run (issue 17; [`crate::opening`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub openings: Vec<OpeningSpec>,
+    /// Regions of other materials or strengths (issue 17): region k is material k + 1; a
+    /// particle in several takes the last.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<RegionSpec>,
     /// Two frictionless rigid platens on the bottom and top faces, closing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platens: Option<PlatenSpec>,
@@ -317,6 +321,37 @@ pub struct FissureSetSpec {
     /// Upper-right corner of the region \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub region_max_m: Option<[f64; 2]>,
+}
+
+/// `[[regions]]`: a polygon (`vertices_m`) or a horizontal layer (`layer_y_m`) whose particles
+/// take the `[material]` and `[failure]` values with the ones given here replaced.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// The region as a polygon \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// The region as the layer y0 ≤ y < y1 \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer_y_m: Option<[f64; 2]>,
+    /// ρ0 \[kg/m³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_kg_m3: Option<f64>,
+    /// E \[Pa\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_pa: Option<f64>,
+    /// ν.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// c \[Pa\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion_pa: Option<f64>,
+    /// φ \[°\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_angle_deg: Option<f64>,
+    /// σ_t \[Pa\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensile_strength_pa: Option<f64>,
 }
 
 /// `[[openings]] shape`.

@@ -92,6 +92,8 @@ pub struct Built {
     pub eos: SceneEos,
     /// Strength, when failure is on.
     pub strength: Option<MohrCoulomb>,
+    /// The `[[regions]]`' materials (material ids 1, 2, …): elastic constants, EOS, strength.
+    pub regions: Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>,
     /// The fracture coupling (used when failure is on).
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
@@ -142,6 +144,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
             .excavate(&opening)
             .map_err(|e| (field.clone(), e.to_string()))?;
     }
+    let regions = regions(scene, &mut specimen, crack_band.as_ref(), &rock, dx)?;
     specimen.sort_spatially();
     let walls = walls(scene, &specimen, &rock, dx)?;
     let confinement = confinement(scene)?;
@@ -159,6 +162,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         rock,
         eos,
         strength,
+        regions,
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
         crack_band,
@@ -221,7 +225,10 @@ fn material(m: &MaterialSpec) -> Check<(Elastic, SceneEos)> {
 }
 
 fn strength(scene: &Scene) -> Check<Option<MohrCoulomb>> {
-    let f = &scene.failure;
+    strength_of(&scene.failure)
+}
+
+fn strength_of(f: &super::spec::FailureSpec) -> Check<Option<MohrCoulomb>> {
     match f.criterion {
         CriterionKind::None => {
             for (field, v) in [
@@ -399,6 +406,108 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
         });
     }
     Ok(walls)
+}
+
+/// The `[[regions]]`: each region's material and strength (the scene's with the region's
+/// values), and the particles inside it given its material id (k + 1; the last region wins).
+fn regions(
+    scene: &Scene,
+    specimen: &mut Specimen,
+    band: Option<&CrackBand>,
+    rock: &Elastic,
+    dx: f64,
+) -> Check<Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>> {
+    let mut out = Vec::with_capacity(scene.regions.len());
+    if scene.regions.len() >= u16::MAX as usize {
+        return bad("regions", format!("at most {} regions", u16::MAX - 1));
+    }
+    for (k, r) in scene.regions.iter().enumerate() {
+        let field = format!("regions[{k}]");
+        let rename = |(f, m): (String, String)| {
+            let f = f
+                .replace("material.", &format!("{field}."))
+                .replace("failure.", &format!("{field}."));
+            (f, m)
+        };
+        let mut m = scene.material.clone();
+        m.density_kg_m3 = r.density_kg_m3.unwrap_or(m.density_kg_m3);
+        m.youngs_modulus_pa = r.youngs_modulus_pa.unwrap_or(m.youngs_modulus_pa);
+        m.poisson_ratio = r.poisson_ratio.unwrap_or(m.poisson_ratio);
+        let (rk, eos) = material(&m).map_err(rename)?;
+        let strength = if scene.failure.criterion == CriterionKind::None {
+            for (name, v) in [
+                ("cohesion_pa", r.cohesion_pa),
+                ("friction_angle_deg", r.friction_angle_deg),
+                ("tensile_strength_pa", r.tensile_strength_pa),
+            ] {
+                unused(
+                    &format!("{field}.{name}"),
+                    &v,
+                    "without a failure criterion",
+                )?;
+            }
+            None
+        } else {
+            let mut f = scene.failure.clone();
+            f.cohesion_pa = r.cohesion_pa.or(f.cohesion_pa);
+            f.friction_angle_deg = r.friction_angle_deg.or(f.friction_angle_deg);
+            f.tensile_strength_pa = r.tensile_strength_pa.or(f.tensile_strength_pa);
+            strength_of(&f).map_err(rename)?
+        };
+        if let (Some(b), Some(s)) = (band, strength.as_ref()) {
+            if rk.youngs_modulus() != rock.youngs_modulus() {
+                return bad(
+                    format!("{field}.youngs_modulus_pa"),
+                    "a crack band (failure.fracture_energy_j_m2) holds one Young's modulus: regions may change the strength, not E",
+                );
+            }
+            b.check_no_snap_back(s.tensile_strength(), dx)
+                .map_err(|e| (format!("{field}.tensile_strength_pa"), e.to_string()))?;
+        }
+        let inside: Box<dyn Fn(Vector) -> bool> = match (&r.vertices_m, r.layer_y_m) {
+            (Some(v), None) => {
+                let v: Vec<Vector> = v
+                    .iter()
+                    .map(|p| point(&format!("{field}.vertices_m"), *p))
+                    .collect::<Check<_>>()?;
+                crate::specimen::check_polygon(&v)
+                    .map_err(|e| (format!("{field}.vertices_m"), e.to_string()))?;
+                Box::new(move |x| crate::specimen::point_in_polygon(x, &v))
+            }
+            (None, Some([y0, y1])) => {
+                let (y0, y1) = (
+                    finite(&format!("{field}.layer_y_m"), y0)?,
+                    finite(&format!("{field}.layer_y_m"), y1)?,
+                );
+                if y1 <= y0 {
+                    return bad(
+                        format!("{field}.layer_y_m"),
+                        format!("the layer [{y0}, {y1}] is empty: give [bottom, top]"),
+                    );
+                }
+                Box::new(move |x: Vector| x.y >= y0 && x.y < y1)
+            }
+            _ => {
+                return bad(
+                    field,
+                    "give exactly one of vertices_m (a polygon) and layer_y_m (a layer)",
+                );
+            }
+        };
+        let id = (k + 1) as u16;
+        let mut n = 0;
+        for (m, &x) in specimen.material.iter_mut().zip(&specimen.position) {
+            if inside(x) {
+                *m = id;
+                n += 1;
+            }
+        }
+        if n == 0 {
+            return bad(field, "holds no particle of the specimen");
+        }
+        out.push((rk, eos, strength));
+    }
+    Ok(out)
 }
 
 /// One `[[openings]]` entry as the library's [`Opening`](crate::opening::Opening): the fields

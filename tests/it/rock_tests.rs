@@ -520,3 +520,121 @@ fn an_opening_cut_in_an_in_situ_field_settles_near_kirsch() {
         "{half:?} {two:?}"
     );
 }
+
+/// The plane-strain modulus the elastic_compression scene measures at Δx 1.25 mm with
+/// `regions` (the slope of σ against ε over the run).
+fn layered_modulus(regions: Vec<iksph::scene::RegionSpec>) -> f64 {
+    let mut s = Scene::example("elastic_compression").unwrap();
+    s.specimen.dx_m = 1.25e-3;
+    s.regions = regions;
+    s.output.vtk = false;
+    s.output.png = false;
+    s.output.frame_every_steps = 0;
+    let text = s.to_toml();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = iksph::scene::RunOptions::new(dir.path());
+    let out = iksph::scene::run(&s, &text, "layers.toml", &opts, &mut |_| {}).unwrap();
+    let pts: Vec<(f64, f64)> = out
+        .record
+        .samples
+        .iter()
+        .filter(|p| p.strain > 1e-4)
+        .map(|p| (p.strain, p.stress))
+        .collect();
+    iksph::loading::least_squares_slope(&pts)
+}
+
+#[test]
+fn layers_give_the_series_and_parallel_stiffness() {
+    // A 25 × 50 mm block whose upper half (series: stacked across the load) or right half
+    // (parallel: side by side along it) has twice the Young's modulus, same ν. Against the
+    // homogeneous block's measured modulus E1': series 1/(½/E1' + ½/(2E1')) = 4/3 E1',
+    // parallel ½E1' + ½·2E1' = 3/2 E1'.
+    use iksph::scene::RegionSpec;
+    let e2 = 2.0 * paper_rock().youngs_modulus();
+    let homogeneous = layered_modulus(vec![]);
+    let series = layered_modulus(vec![RegionSpec {
+        layer_y_m: Some([0.025, 1.0]),
+        youngs_modulus_pa: Some(e2),
+        ..Default::default()
+    }]);
+    let parallel = layered_modulus(vec![RegionSpec {
+        vertices_m: Some(vec![[0.0125, -1.0], [1.0, -1.0], [1.0, 1.0], [0.0125, 1.0]]),
+        youngs_modulus_pa: Some(e2),
+        ..Default::default()
+    }]);
+    let (rs, rp) = (series / homogeneous, parallel / homogeneous);
+    assert!(
+        (rs / (4.0 / 3.0) - 1.0).abs() < 0.03,
+        "series {rs:.4} against 4/3"
+    );
+    assert!(
+        (rp / 1.5 - 1.0).abs() < 0.03,
+        "parallel {rp:.4} against 3/2"
+    );
+}
+
+#[test]
+fn region_fields_are_checked_by_name() {
+    use iksph::scene::RegionSpec;
+    let mut base = Scene::example("single_flaw").unwrap();
+    base.specimen.dx_m = 2.5e-3;
+    let err = |r: RegionSpec| {
+        let mut s = base.clone();
+        s.regions = vec![r];
+        s.build().unwrap_err().to_string()
+    };
+    let layer = Some([0.0, 0.01]);
+    let e = err(RegionSpec {
+        layer_y_m: layer,
+        poisson_ratio: Some(0.7),
+        ..Default::default()
+    });
+    assert!(e.contains("regions[0].poisson_ratio"), "{e}");
+    let e = err(RegionSpec {
+        layer_y_m: layer,
+        friction_angle_deg: Some(95.0),
+        ..Default::default()
+    });
+    assert!(e.contains("regions[0].friction_angle_deg"), "{e}");
+    let e = err(RegionSpec {
+        layer_y_m: layer,
+        youngs_modulus_pa: Some(1e9),
+        ..Default::default()
+    });
+    assert!(
+        e.contains("regions[0].youngs_modulus_pa") && e.contains("crack band"),
+        "{e}"
+    );
+    let e = err(RegionSpec {
+        layer_y_m: Some([0.02, 0.01]),
+        ..Default::default()
+    });
+    assert!(e.contains("regions[0].layer_y_m"), "{e}");
+    let e = err(RegionSpec::default());
+    assert!(e.contains("regions[0]") && e.contains("exactly one"), "{e}");
+    let e = err(RegionSpec {
+        layer_y_m: Some([5.0, 6.0]),
+        ..Default::default()
+    });
+    assert!(e.contains("no particle"), "{e}");
+    // A weak layer: its particles get material 1 with their own strength, in every output.
+    let mut s = base.clone();
+    s.regions = vec![RegionSpec {
+        layer_y_m: Some([0.04, 0.06]),
+        cohesion_pa: Some(1e6),
+        tensile_strength_pa: Some(0.5e6),
+        ..Default::default()
+    }];
+    let built = s.build().unwrap();
+    assert_eq!(built.regions.len(), 1);
+    assert!((built.regions[0].2.unwrap().tensile_strength() - 0.5e6).abs() < 1e-9);
+    let sim = s.simulation().unwrap();
+    for (x, &m) in SimulationView::positions(sim.as_ref())
+        .iter()
+        .zip(sim.material_ids())
+    {
+        assert_eq!(m == 1, x.y >= 0.04 && x.y < 0.06, "{x}");
+    }
+    assert_eq!(Scene::parse(&s.to_toml(), "x").unwrap(), s);
+}
