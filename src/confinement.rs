@@ -120,15 +120,7 @@ impl Confinement {
     /// [`Error::InvalidParameter`] naming `boundary_stress` (a component not finite) or
     /// `faces`.
     pub fn stress(xx: f64, yy: f64, xy: f64, faces: &[Face]) -> Result<Self> {
-        for v in [xx, yy, xy] {
-            if !v.is_finite() {
-                return Err(Error::InvalidParameter {
-                    name: "boundary_stress",
-                    value: v,
-                    reason: "stress components must be finite",
-                });
-            }
-        }
+        crate::error::finite_all("boundary_stress", &[xx, yy, xy])?;
         check_faces(faces)?;
         Ok(Self {
             stress: [xx, yy, xy],

@@ -218,6 +218,19 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
+/// Check that every one of `values` (the components of one tensor, say) is finite; the error
+/// names `name` and the first value that is not.
+pub(crate) fn finite_all(name: &'static str, values: &[f64]) -> Result<()> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "stress components must be finite",
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Check that `value` is finite and ≥ 0.
 pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() && value >= 0.0 {

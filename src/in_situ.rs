@@ -62,15 +62,7 @@ impl InSitu {
     /// # Errors
     /// [`Error::InvalidParameter`] naming `in_situ_stress` if a component is not finite.
     pub fn uniform(xx: f64, yy: f64, xy: f64) -> Result<Self> {
-        for v in [xx, yy, xy] {
-            if !v.is_finite() {
-                return Err(Error::InvalidParameter {
-                    name: "in_situ_stress",
-                    value: v,
-                    reason: "stress components must be finite",
-                });
-            }
-        }
+        crate::error::finite_all("in_situ_stress", &[xx, yy, xy])?;
         Ok(InSitu::Uniform { xx, yy, xy })
     }
     /// The lithostatic field of an overburden of `density` under `gravity` (> 0, acting in −y)
