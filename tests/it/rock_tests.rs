@@ -638,3 +638,65 @@ fn region_fields_are_checked_by_name() {
     }
     assert_eq!(Scene::parse(&s.to_toml(), "x").unwrap(), s);
 }
+
+#[test]
+fn a_brazilian_disc_fails_along_a_weak_seam_near_its_loaded_diameter() {
+    // Issue 17: a seam 3 mm wide through the centre at 10° from the loaded diameter, with a
+    // sixth of the rock's cohesion and a quarter of its tensile strength (Δx 1 mm; the intact
+    // disc carries 165.9 kN/m here, its crack on the diameter). Measured: 42.0 kN/m, every
+    // failure on the seam (docs/rock-tests.md).
+    use iksph::scene::{RegionSpec, RunOptions};
+    let beta = 10f64.to_radians();
+    let (d, n) = (
+        Vector::new(beta.sin(), beta.cos()),
+        Vector::new(beta.cos(), -beta.sin()),
+    );
+    let corners: Vec<Vector> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(a, b)| d * (0.03 * a) + n * (1.5e-3 * b))
+        .collect();
+    let mut s = Scene::example("brazilian_disc").unwrap();
+    s.specimen.dx_m = 1e-3;
+    s.output.vtk = false;
+    s.output.png = false;
+    s.output.frame_every_steps = 0;
+    s.regions = vec![RegionSpec {
+        vertices_m: Some(corners.iter().map(|c| [c.x, c.y]).collect()),
+        cohesion_pa: Some(1e6),
+        tensile_strength_pa: Some(0.5e6),
+        ..Default::default()
+    }];
+    let text = s.to_toml();
+    let dir = tempfile::tempdir().unwrap();
+    let out = iksph::scene::run(
+        &s,
+        &text,
+        "seam.toml",
+        &RunOptions::new(dir.path()),
+        &mut |_| {},
+    )
+    .unwrap();
+    let peak = out.record.peak_sample().stress;
+    assert!(
+        peak < 0.5 * 165.9e3,
+        "peak {peak} N/m: the seam does not weaken the disc"
+    );
+    let f = out.failures.unwrap();
+    let failed: Vec<Vector> = f
+        .positions
+        .iter()
+        .zip(&f.modes)
+        .filter(|(_, m)| m.is_failed())
+        .map(|(x, _)| *x)
+        .collect();
+    assert!(failed.len() >= 5, "{} failed", failed.len());
+    let on_seam = failed
+        .iter()
+        .filter(|&&x| iksph::specimen::point_in_polygon(x, &corners))
+        .count();
+    assert!(
+        on_seam as f64 >= 0.8 * failed.len() as f64,
+        "{on_seam} of {} failures on the seam",
+        failed.len()
+    );
+}
