@@ -3,7 +3,8 @@
 //! plane-strain "triaxial" test) or a block can be held in its in-situ stress.
 //!
 //! **Model.** At build, the particles of each named face of the specimen's bounding box are
-//! collected (those within Δx/4 of the face) and ordered counter-clockwise around the body
+//! collected (those within 0.6 Δx of the face: the outer column of a square lattice, and both
+//! staggered columns of a hexagonal one, whose rows alternate by 0.54 Δx) and ordered counter-clockwise around the body
 //! (bottom: +x, right: +y, top: −x, left: −y). At every force evaluation, face particle k with
 //! chain neighbours k−1 and k+1 at the current positions gets the force
 //!
@@ -181,7 +182,7 @@ pub(crate) struct Chains {
 }
 
 impl Chains {
-    /// Collect the face particles of `positions` (within `dx/4` of each named face of their
+    /// Collect the face particles of `positions` (within `0.6 dx` of each named face of their
     /// bounding box).
     ///
     /// # Errors
@@ -194,7 +195,9 @@ impl Chains {
             ),
             |(lo, hi), &x| (lo.min(x), hi.max(x)),
         );
-        let tol = 0.25 * dx;
+        // The outer column of a square lattice (the next lies 1 Δx in); both staggered columns
+        // of a hexagonal one (0.54 Δx apart; the next 1.07 Δx in).
+        let tol = 0.6 * dx;
         let mut chains = Vec::with_capacity(spec.faces.len());
         for &face in &spec.faces {
             let on = |x: Vector| match face {
