@@ -2,7 +2,7 @@
 //! "triaxial") tests at σ3 = 0, 2, 5 and 10 MPa against Mohr–Coulomb's line
 //! `σ1 = UCS + σ3 tan²(45° + φ/2)` (UCS 25.52 MPa, φ = 40°: slope 4.60).
 //!
-//! Each test is the scene `iksph new biaxial` with its pressure changed: the specimen starts in
+//! Each test is the scene `iksph new biaxial` at its pressure (`Scene::biaxial(dx, σ3)`): the specimen starts in
 //! the isotropic in-plane stress −σ3 (`[in_situ]`), the sides carry the confining pressure σ3
 //! (`[confinement]`, a follower load on the outer particles), and the frictionless platens
 //! close at 0.75 H/s; σ3 = 0 is the intact UCS test. Default Δx = 1.25 mm (the four runs take
@@ -17,7 +17,7 @@
 //! Run: `cargo run --release --example biaxial`
 
 use clap::Parser;
-use iksph::failure::MohrCoulomb;
+use iksph::paper::Compression;
 use iksph::report::{Axis, Series, plot};
 use iksph::scene::{RunOptions, Scene};
 use std::fmt::Write as _;
@@ -40,38 +40,6 @@ struct Flags {
     quiet: bool,
 }
 
-/// The biaxial scene at Δx `dx` and confinement `s3` \[Pa\] (0: the uniaxial test).
-fn scene(dx: f64, s3: f64) -> Scene {
-    let mut s = Scene::example("biaxial").expect("the biaxial scene exists");
-    s.specimen.dx_m = dx;
-    let ucs_margin = 2e-3;
-    if s3 > 0.0 {
-        s.confinement.as_mut().expect("confined").pressure_pa = Some(s3);
-        let field = s.in_situ.as_mut().expect("in-situ stress");
-        field.stress_xx_pa = Some(-s3);
-        field.stress_yy_pa = Some(-s3);
-        let mc = strength(&s);
-        s.stop.max_strain =
-            Some(ucs_margin * mc.confined_strength(s3) / mc.uniaxial_compressive_strength());
-    } else {
-        s.confinement = None;
-        s.in_situ = None;
-        s.stop.max_strain = Some(ucs_margin);
-    }
-    s
-}
-
-/// The scene's Mohr–Coulomb criterion.
-fn strength(s: &Scene) -> MohrCoulomb {
-    let f = &s.failure;
-    MohrCoulomb::new(
-        f.cohesion_pa.expect("cohesion"),
-        f.friction_angle_deg.expect("friction angle").to_radians(),
-        f.tensile_strength_pa.expect("tensile strength"),
-    )
-    .expect("valid criterion")
-}
-
 fn main() {
     let flags = Flags::parse();
     let mut rows = Vec::new();
@@ -80,8 +48,10 @@ fn main() {
     );
     for &s3_mpa in &flags.pressures {
         let s3 = s3_mpa * 1e6;
-        let sc = scene(flags.dx, s3);
-        let mc = strength(&sc).confined_strength(s3);
+        let sc = Scene::biaxial(flags.dx, s3);
+        let mc = Compression::biaxial(flags.dx, s3)
+            .strength
+            .confined_strength(s3);
         let text = sc.to_toml();
         let dir = flags.out.join(format!("s3_{s3_mpa}MPa"));
         if !flags.quiet {
@@ -121,7 +91,7 @@ fn main() {
     }
     std::fs::create_dir_all(&flags.out).expect("output folder");
     std::fs::write(flags.out.join("envelope.csv"), &csv).expect("envelope.csv");
-    let mc = strength(&scene(flags.dx, 0.0));
+    let mc = Compression::biaxial(flags.dx, 0.0).strength;
     let top = flags.pressures.iter().copied().fold(0.0, f64::max);
     let line = Series {
         label: format!(

@@ -141,6 +141,20 @@ fn compression_scene(c: &Compression, description: &str) -> Scene {
     s
 }
 
+/// The biaxial test of the intact specimen at Δx `dx` and confinement `sigma3` \[Pa\]
+/// (`Compression::biaxial`; σ3 = 0: the uniaxial test under the name `biaxial`).
+pub(super) fn biaxial(dx: f64, sigma3: f64) -> Scene {
+    let c = Compression::biaxial(dx, sigma3);
+    let peak = c.strength.confined_strength(sigma3) / 1e6;
+    compression_scene(
+        &c,
+        &format!(
+            "Intact 50 x 100 mm specimen in a biaxial test: {} MPa confinement on the sides, starting in its in-situ stress; Mohr-Coulomb peak {peak:.2} MPa.",
+            sigma3 / 1e6
+        ),
+    )
+}
+
 /// The starter scene of example `name`, at the example's default resolution (80 × 160 lattices
 /// for the three flawed rectangles: Δx = 0.625, 0.9525 and 1.875 mm).
 pub(super) fn example(name: &str) -> Option<Scene> {
@@ -162,10 +176,7 @@ pub(super) fn example(name: &str) -> Option<Scene> {
             &Compression::intact(dx),
             "Intact 50 x 100 mm specimen: the UCS reference (Mohr-Coulomb 25.52 MPa).",
         ),
-        "biaxial" => compression_scene(
-            &Compression::biaxial(1.25e-3, 5e6),
-            "Intact 50 x 100 mm specimen in a biaxial test: 5 MPa confinement on the sides, starting in its in-situ stress; Mohr-Coulomb peak 48.51 MPa.",
-        ),
+        "biaxial" => biaxial(1.25e-3, 5e6),
         "brazilian_disc" => brazilian_scene(),
         "jointed_slope" => slope_scene(),
         "elastic_compression" => elastic_scene(),

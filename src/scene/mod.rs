@@ -234,6 +234,14 @@ impl Scene {
         examples::example(name)
     }
 
+    /// The `biaxial` scene at Δx `dx` \[m\] and confinement `sigma3` \[Pa\] (σ3 = 0: the
+    /// uniaxial test; `Scene::example("biaxial")` is Δx 1.25 mm, 5 MPa): the scene of
+    /// [`crate::paper::Compression::biaxial`], field for field, its stop strain scaled with
+    /// Mohr–Coulomb's peak.
+    pub fn biaxial(dx: f64, sigma3: f64) -> Self {
+        examples::biaxial(dx, sigma3)
+    }
+
     /// Names accepted by [`Scene::example`].
     pub const EXAMPLES: [&'static str; 8] = [
         "single_flaw",

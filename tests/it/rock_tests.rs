@@ -223,7 +223,17 @@ fn biaxial_peaks_follow_the_mohr_coulomb_line() {
 }
 
 #[test]
-fn the_biaxial_scene_holds_its_in_situ_stress_until_the_platens_move() {
+fn the_biaxial_scene_starts_in_its_in_situ_stress() {
+    // `Scene::biaxial` is the shipped scene at its defaults, and the uniaxial test at σ3 = 0.
+    assert_eq!(Some(Scene::biaxial(1.25e-3, P)), Scene::example("biaxial"));
+    let uniaxial = Scene::biaxial(1.25e-3, 0.0);
+    assert!(uniaxial.confinement.is_none() && uniaxial.in_situ.is_none());
+    assert_eq!(uniaxial.stop.max_strain, Some(2e-3));
+    assert!(
+        Scene::biaxial(1.25e-3, 10e6)
+            .description
+            .contains("10 MPa confinement")
+    );
     let mut s = Scene::example("biaxial").unwrap();
     s.specimen.dx_m = 2.5e-3;
     // Every particle starts at −σ3 in plane, ν(σ_xx + σ_yy) out of plane.
