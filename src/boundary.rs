@@ -96,6 +96,17 @@ impl Wall {
             reaction: Vector::ZERO,
         }
     }
+    /// A fixed frictionless roller on `face` of the box `lo`–`hi` (e.g. a specimen's
+    /// [`bounds`](crate::Specimen::bounds)), its normal into the box.
+    pub fn roller(face: crate::confinement::Face, lo: Vector, hi: Vector) -> Self {
+        use crate::confinement::Face;
+        match face {
+            Face::Bottom => Wall::new(lo, Vector::Y, Slip::Free),
+            Face::Left => Wall::new(lo, Vector::X, Slip::Free),
+            Face::Right => Wall::new(hi, -Vector::X, Slip::Free),
+            Face::Top => Wall::new(hi, -Vector::Y, Slip::Free),
+        }
+    }
     /// The wall moves at `velocity` \[m/s\] (a rigid loading platen).
     pub fn moving(mut self, velocity: Vector) -> Self {
         self.velocity = velocity;

@@ -85,6 +85,7 @@ pub mod report;
 pub mod scene;
 pub mod simulation;
 pub mod specimen;
+pub mod tunnel;
 pub mod vtk;
 
 pub use error::{Error, Result};

@@ -120,6 +120,9 @@ where
     if let Some(c) = &b.confinement {
         builder = builder.confinement(c.clone());
     }
+    for e in &b.excavations {
+        builder = builder.excavation(e.clone());
+    }
     for w in &b.walls {
         builder = builder.wall(w.clone());
     }

@@ -180,6 +180,7 @@ pub(super) fn example(name: &str) -> Option<Scene> {
         "brazilian_disc" => brazilian_scene(),
         "jointed_slope" => slope_scene(),
         "elastic_compression" => elastic_scene(),
+        "tunnel_breakout" => tunnel_scene(0.8, 20.0),
         _ => return None,
     })
 }
@@ -277,5 +278,52 @@ fn elastic_scene() -> Scene {
     s.time.end_time_s = Some(t_load);
     s.output.sample_every_steps = 25;
     s.output.frame_every_steps = 1000;
+    s
+}
+
+/// The tunnel breakout at σ_max/σ_c `ratio` and a/Δx `radius_over_dx`
+/// ([`crate::tunnel::Breakout::granite`], field for field; the block's lower-left corner at the
+/// origin, so the tunnel's centre is at (L, L)).
+pub(super) fn tunnel_scene(ratio: f64, radius_over_dx: f64) -> Scene {
+    use super::spec::{OpeningShape, OpeningSpec};
+    let b = crate::tunnel::Breakout::granite(ratio, radius_over_dx)
+        .expect("a positive ratio and resolution");
+    let (a, dx) = (b.radius, b.radius / radius_over_dx);
+    let l = (b.half_width_over_a * a / dx).ceil() * dx;
+    let (sxx, syy) = b.far_field();
+    let (t_e, t_r, t_end) = b.schedule();
+    let mut s = base_scene(
+        "tunnel_breakout",
+        &format!(
+            "Circular tunnel (a = 1 m) in brittle granite, sigma_max/sigma_c = {ratio}, K0 = {}: the support relaxed over {:.1} ms; Martin et al. (1999) R_f/a = {:.2}.",
+            b.k0,
+            t_r * 1e3,
+            crate::tunnel::martin_depth(ratio)
+        ),
+        rectangle(2.0 * l, 2.0 * l, dx),
+    );
+    s.material = material_of(&b.rock);
+    s.failure = failure_of(&b.strength, b.crack_band.as_ref());
+    s.rollers = vec![Side::Bottom, Side::Left, Side::Right, Side::Top];
+    s.in_situ = Some(InSituSpec {
+        stress_xx_pa: Some(sxx),
+        stress_yy_pa: Some(syy),
+        ..InSituSpec::default()
+    });
+    s.openings = vec![OpeningSpec {
+        shape: OpeningShape::Circle,
+        centre_m: Some([l, l]),
+        radius_m: Some(a),
+        semi_axes_m: None,
+        angle_deg: None,
+        vertices_m: None,
+        wall_height_m: None,
+        excavate_at_s: Some(t_e),
+        relaxation_s: Some(t_r),
+    }];
+    s.effects.damping_per_s = Some(b.damping());
+    s.time.end_time_s = Some(t_end);
+    s.output.sample_every_steps = 50;
+    s.output.frame_every_steps = 500;
     s
 }

@@ -227,8 +227,8 @@ impl Scene {
     }
 
     /// The starter scene of an example (`iksph new NAME`): `single_flaw`, `two_flaws`,
-    /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope`, `elastic_compression` or
-    /// `biaxial`.
+    /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope`, `elastic_compression`,
+    /// `biaxial` or `tunnel_breakout`.
     /// `None` for another name.
     pub fn example(name: &str) -> Option<Self> {
         examples::example(name)
@@ -242,8 +242,14 @@ impl Scene {
         examples::biaxial(dx, sigma3)
     }
 
+    /// The `tunnel_breakout` scene at σ_max/σ_c `ratio` and `radius_over_dx` particles across
+    /// the radius ([`crate::tunnel::Breakout::granite`]; the shipped scene is 0.8 at 20).
+    pub fn tunnel_breakout(ratio: f64, radius_over_dx: f64) -> Self {
+        examples::tunnel_scene(ratio, radius_over_dx)
+    }
+
     /// Names accepted by [`Scene::example`].
-    pub const EXAMPLES: [&'static str; 8] = [
+    pub const EXAMPLES: [&'static str; 9] = [
         "single_flaw",
         "two_flaws",
         "flaw_array",
@@ -252,5 +258,6 @@ impl Scene {
         "jointed_slope",
         "elastic_compression",
         "biaxial",
+        "tunnel_breakout",
     ];
 }

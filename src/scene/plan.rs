@@ -118,7 +118,7 @@ pub fn human_seconds(s: f64) -> String {
 impl Built {
     /// The plan shown by `iksph check` for `threads` threads.
     pub fn plan(&self, scene: &Scene, threads: usize) -> Plan {
-        let n = self.specimen.len();
+        let n = self.specimen.len() - self.excavated;
         let h = self.h_over_dx * self.specimen.dx();
         let c = self.rock.p_wave_speed();
         let stable = h / self.effects.signal_speed(&self.rock);
@@ -172,6 +172,7 @@ impl Built {
             (e.corrected_momentum, "corrected momentum"),
             (e.gravity.is_some(), "gravity"),
             (self.strength.is_some(), "Mohr–Coulomb failure"),
+            (!self.excavations.is_empty(), "excavation during the run"),
         ] {
             if on {
                 effects.push(name);
@@ -208,7 +209,9 @@ impl Built {
     ///   mobilises, at 1 /s 24.8 %; docs/specimens.md);
     /// - ν ≥ 0.45: K/G = 2(1 + ν)/(3(1 − 2ν)) grows without bound, and the
     ///   time step shrinks with c_P;
-    /// - an estimated run time above a day.
+    /// - an estimated run time above a day;
+    /// - an opening excavated during the run in a body without an initial stress: its
+    ///   support is zero, so the excavation time changes nothing.
     pub fn warnings(&self, scene: &Scene, seconds: f64, threads: usize) -> Vec<String> {
         let mut out = Vec::new();
         let c = self.rock.p_wave_speed();
@@ -244,6 +247,13 @@ impl Built {
                  shrinks with the P-wave speed",
                 2.0 * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu))
             ));
+        }
+        if !self.excavations.is_empty() && scene.in_situ.is_none() {
+            out.push(
+                "an opening has excavate_at_s or relaxation_s, but the body starts without \
+                 [in_situ] stress: its support is zero, so the excavation time changes nothing"
+                    .to_string(),
+            );
         }
         if seconds > 86_400.0 {
             out.push(format!(

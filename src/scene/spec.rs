@@ -381,7 +381,8 @@ impl OpeningShape {
     }
 }
 
-/// `[[openings]]`: a region whose particles are removed before the run.
+/// `[[openings]]`: a region whose particles are removed before the run, or excavated during it
+/// (`excavate_at_s`, `relaxation_s`: [`crate::opening::Excavation`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OpeningSpec {
@@ -405,6 +406,14 @@ pub struct OpeningSpec {
     /// Side walls below the springline \[m\] (horseshoe).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_height_m: Option<f64>,
+    /// Excavation time \[s\]: until then the opening's support holds the wall in its initial
+    /// stress (absent, with no `relaxation_s`: cut before the run, no support).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub excavate_at_s: Option<f64>,
+    /// Relaxation time \[s\]: the support falls linearly to zero over it from the excavation
+    /// time (absent or 0: at once).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relaxation_s: Option<f64>,
 }
 
 /// `[platens]`.

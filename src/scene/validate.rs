@@ -6,7 +6,7 @@
 use super::Scene;
 use super::checks::{Check, bad, finite, lib, non_negative, point, positive, required, unused};
 use super::spec::{CriterionKind, EosKind, MaterialSpec, Shape, Side, SpecimenSpec};
-use crate::boundary::{Slip, Wall};
+use crate::boundary::Wall;
 use crate::coupling::CouplingKind;
 use crate::damage::CrackBand;
 use crate::effects::{ArtificialStress, ArtificialViscosity, CrackContact, Gravity, Xsph};
@@ -104,6 +104,10 @@ pub struct Built {
     pub weibull: Option<crate::heterogeneity::Weibull>,
     /// The confining pressure, if any.
     pub confinement: Option<crate::confinement::Confinement>,
+    /// The openings excavated during the run (their particles are still in `specimen`).
+    pub excavations: Vec<crate::opening::Excavation>,
+    /// How many particles of `specimen` those excavations remove.
+    pub excavated: usize,
     /// Platens first (bottom, top), then rollers.
     pub walls: Vec<Wall>,
     /// The effects.
@@ -137,15 +141,27 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     if specimen.is_empty() {
         return bad("specimen", "holds no particles after PDSM");
     }
+    let mut excavations = Vec::new();
     for (k, o) in scene.openings.iter().enumerate() {
         let field = format!("openings[{k}]");
         let opening = opening(o, &field)?;
-        specimen
-            .excavate(&opening)
-            .map_err(|e| (field.clone(), e.to_string()))?;
+        if o.excavate_at_s.is_some() || o.relaxation_s.is_some() {
+            let f = |name: &str| format!("{field}.{name}");
+            let at = non_negative(&f("excavate_at_s"), o.excavate_at_s.unwrap_or(0.0))?;
+            let relax = non_negative(&f("relaxation_s"), o.relaxation_s.unwrap_or(0.0))?;
+            let e = crate::opening::Excavation::new(opening, at)
+                .and_then(|e| e.with_relaxation(relax))
+                .map_err(|e| (field.clone(), e.to_string()))?;
+            excavations.push((field, e));
+        } else {
+            specimen
+                .excavate(&opening)
+                .map_err(|e| (field.clone(), e.to_string()))?;
+        }
     }
     let regions = regions(scene, &mut specimen, crack_band.as_ref(), &rock, dx)?;
     specimen.sort_spatially();
+    let (excavations, excavated) = excavation_walls(excavations, &specimen)?;
     let walls = walls(scene, &specimen, &rock, dx)?;
     let confinement = confinement(scene)?;
     if let Some(field) = in_situ(scene, &rock, specimen.bounds().1.y)? {
@@ -168,6 +184,8 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         crack_band,
         weibull,
         confinement,
+        excavations,
+        excavated,
         walls,
         effects,
         h_over_dx,
@@ -398,12 +416,7 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
                 "the bottom and top faces are held by the platens already",
             );
         }
-        walls.push(match side {
-            Side::Bottom => Wall::new(lo, Vector::Y, Slip::Free),
-            Side::Left => Wall::new(lo, Vector::X, Slip::Free),
-            Side::Right => Wall::new(hi, -Vector::X, Slip::Free),
-            Side::Top => Wall::new(hi, -Vector::Y, Slip::Free),
-        });
+        walls.push(Wall::roller(*side, lo, hi));
     }
     Ok(walls)
 }
@@ -508,6 +521,28 @@ fn regions(
         out.push((rk, eos, strength));
     }
     Ok(out)
+}
+
+/// The openings excavated during the run, each holding at least one particle and all of them
+/// leaving some, with the number of particles they remove.
+fn excavation_walls(
+    timed: Vec<(String, crate::opening::Excavation)>,
+    specimen: &Specimen,
+) -> Check<(Vec<crate::opening::Excavation>, usize)> {
+    let x = specimen.positions();
+    for (field, e) in &timed {
+        if !x.iter().any(|&p| e.opening().contains(p)) {
+            return bad(field, "holds no particle of the specimen");
+        }
+    }
+    let removed = x
+        .iter()
+        .filter(|&&p| timed.iter().any(|(_, e)| e.opening().contains(p)))
+        .count();
+    if removed == x.len() {
+        return bad("openings", "would remove every particle of the specimen");
+    }
+    Ok((timed.into_iter().map(|(_, e)| e).collect(), removed))
 }
 
 /// One `[[openings]]` entry as the library's [`Opening`](crate::opening::Opening): the fields

@@ -45,6 +45,7 @@ struct Options {
     clump: Option<f64>,
     hourglass: f64,
     confinement: Option<crate::confinement::Confinement>,
+    excavations: Vec<crate::opening::Excavation>,
 }
 
 impl Simulation {
@@ -75,6 +76,7 @@ impl Simulation {
                 clump: None,
                 hourglass: 0.0,
                 confinement: None,
+                excavations: Vec::new(),
             },
         }
     }
@@ -163,6 +165,16 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// per step.
     pub fn confinement(mut self, confinement: crate::confinement::Confinement) -> Self {
         self.options.confinement = Some(confinement);
+        self
+    }
+    /// Excavate an opening during the run (issue 17, [`crate::opening`]): at build its particles
+    /// are removed and replaced by the support they gave the wall, which is released at the
+    /// excavation time, at once or over the relaxation time. Particle indices are those of the
+    /// specimen with every such opening cut. Refused at build ([`Error::InvalidParameter`]
+    /// naming `opening`) if the opening holds no particle, or its wall cannot be ordered around
+    /// its centroid. May be called more than once; off, it costs one branch per step.
+    pub fn excavation(mut self, excavation: crate::opening::Excavation) -> Self {
+        self.options.excavations.push(excavation);
         self
     }
     /// Kernel-gradient correction (Bonet & Lok 1999; PHYSICS.md A.13): linear velocity fields
@@ -278,7 +290,7 @@ where
     /// the numerical-health check.
     pub fn build(self) -> Result<Simulation<K, E, F, N, C, X>> {
         let Builder {
-            specimen: sp,
+            specimen: mut sp,
             kernel,
             search,
             coupling,
@@ -303,6 +315,12 @@ where
         let dx = sp.dx;
         let h = o.h_over_dx * dx;
         let domain = domain(o.domain, &sp, h)?;
+        let supports = if o.excavations.is_empty() {
+            crate::opening::Supports::default()
+        } else {
+            let (density, _) = initial_state(&sp, &materials)?;
+            crate::opening::Supports::new(o.excavations, &mut sp, &density, &kernel, h)?
+        };
         let (density, stress) = initial_state(&sp, &materials)?;
         let flagged = sp.mode.iter().filter(|m| m.is_failed()).count();
         if flagged > 0 && !(C::MASKS || C::DEGRADES) {
@@ -389,6 +407,7 @@ where
             clump,
             n0: Vec::new(),
             confinement,
+            supports,
         };
         if let (true, Some(w)) = (F::ACTIVE, o.weibull) {
             sim.fr.strength = if sp.area.is_empty() {

@@ -222,6 +222,16 @@ where
     pub fn walls(&self) -> &[Wall] {
         &self.walls
     }
+    /// The openings excavated during the run ([`Builder::excavation`](super::Builder::excavation)),
+    /// each with the particles its support acts on (those within the kernel support of the
+    /// core, ascending) and the total support force at the last evaluation \[N/m\] (zero once
+    /// released).
+    pub fn excavations(
+        &self,
+    ) -> impl Iterator<Item = (&crate::opening::Excavation, &[u32], Vector)> + '_ {
+        self.supports.walls()
+    }
+
     /// The confinement ([`Builder::confinement`](super::Builder::confinement)), if any.
     pub fn confinement(&self) -> Option<&crate::confinement::Confinement> {
         self.confinement.spec()

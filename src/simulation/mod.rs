@@ -11,7 +11,8 @@
 //!    `prepare`; then the dummies' stress terms;
 //! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts + dummies), XSPH,
 //!    wall reactions; effect `finish` (gravity, Type I boundaries); the confining pressure on
-//!    its faces' particles ([`Builder::confinement`]);
+//!    its faces' particles ([`Builder::confinement`]); the support of openings not yet excavated
+//!    on the rock around them ([`Builder::excavation`]);
 //! 5. kick `v^{n+1/2} = v^{n−1/2} + ½(dt_{n−1} + dt_n) a^n`; velocity constraints;
 //! 6. **energy pass** (only with the energy equation);
 //! 7. **gradient pass** with v^{n+1/2} (the dummies' velocities from it): kernel correction B_i (optional), velocity gradient L_i,
@@ -174,6 +175,9 @@ pub struct Simulation<
     n0: Vec<u32>,
     /// Confining pressure on named faces (inactive unless `Builder::confinement`).
     confinement: crate::confinement::Chains,
+    /// The supports of openings excavated during the run (inactive unless
+    /// `Builder::excavation`).
+    supports: crate::opening::Supports,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -332,6 +336,10 @@ where
                 &self.de.mass,
                 &mut self.ra.acceleration,
             );
+        }
+        if self.supports.active() {
+            self.supports
+                .apply(t, &self.de.mass, &mut self.ra.acceleration);
         }
         clock.lap(&mut self.profile, |p| &mut p.momentum);
         // Kick: v^{n+1/2} = v^{n-1/2} + ½(dt_{n-1} + dt_n) a^n (first step: ½ dt).

@@ -170,7 +170,7 @@ fn perturbed(
 /// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set; platens,
 /// gravity, PDSM modes), the base the value fuzzer perturbs, in the order of
 /// [`Scene::EXAMPLES`].
-const BASES: [&str; 8] = [
+const BASES: [&str; 9] = [
     GOOD,
     include_str!("../../scenes/two_flaws.toml"),
     include_str!("../../scenes/flaw_array.toml"),
@@ -179,6 +179,7 @@ const BASES: [&str; 8] = [
     include_str!("../../scenes/jointed_slope.toml"),
     include_str!("../../scenes/elastic_compression.toml"),
     include_str!("../../scenes/biaxial.toml"),
+    include_str!("../../scenes/tunnel_breakout.toml"),
 ];
 
 /// `scene` with its lattice spacing `dx_m` `factor` times coarser, so the perturbed scenes that

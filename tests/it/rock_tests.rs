@@ -3,7 +3,7 @@
 use iksph::Stress;
 use iksph::boundary::{Slip, Wall};
 use iksph::confinement::{Confinement, Face};
-use iksph::effects::Gravity;
+use iksph::effects::{Damping, Gravity};
 use iksph::in_situ::InSitu;
 use iksph::loading::LoadingOptions;
 use iksph::paper::{Compression, paper_rock};
@@ -394,6 +394,8 @@ fn scene_openings_and_damping_are_checked_by_name() {
         angle_deg: None,
         vertices_m: None,
         wall_height_m: None,
+        excavate_at_s: None,
+        relaxation_s: None,
     };
     let mut s = base.clone();
     s.openings = vec![circle.clone()];
@@ -708,5 +710,293 @@ fn a_brazilian_disc_fails_along_a_weak_seam_near_its_loaded_diameter() {
         on_seam as f64 >= 0.8 * failed.len() as f64,
         "{on_seam} of {} failures on the seam",
         failed.len()
+    );
+}
+
+/// The builder of the elastic block of the excavation tests, with damping.
+type Block =
+    iksph::Builder<CubicSpline, MieGruneisen, NoFailure, CellList, DefaultCoupling, (Damping,)>;
+/// Its simulation.
+type BlockSim =
+    Simulation<CubicSpline, MieGruneisen, NoFailure, CellList, DefaultCoupling, (Damping,)>;
+
+/// A 40 × 40 Δx elastic block on four rollers in σ_xx = −4, σ_yy = −2 MPa, Δx 5 cm, with a
+/// hole of radius 10 Δx handled by `hole` (identity: intact), damped at c/L, stepped to `t_end`
+/// (in transits L/c).
+fn block_with(hole: impl FnOnce(Block) -> Block, t_end: f64) -> BlockSim {
+    let rock = Elastic::new(2650.0, 60e9, 0.25).unwrap();
+    let (dx, l) = (0.05, 1.0);
+    let sp = Specimen::rectangle(Vector::splat(-l), Vector::splat(2.0 * l), dx)
+        .unwrap()
+        .with_in_situ(
+            &InSitu::uniform(-4e6, -2e6, 0.0).unwrap(),
+            rock.poisson_ratio(),
+        );
+    let (lo, hi) = sp.bounds();
+    let c = rock.p_wave_speed();
+    let mut b = Simulation::builder(sp)
+        .material(Material::elastic(rock))
+        .effects((Damping::new(c / l).unwrap(),));
+    for face in [Face::Bottom, Face::Left, Face::Right, Face::Top] {
+        b = b.wall(Wall::roller(face, lo, hi));
+    }
+    let mut sim = hole(b).build().unwrap();
+    sim.run_until(t_end * l / c).unwrap();
+    sim
+}
+
+fn hole() -> iksph::opening::Opening {
+    iksph::opening::Opening::circle(Vector::ZERO, 0.5).unwrap()
+}
+
+#[test]
+fn a_supported_opening_holds_the_in_situ_stress_until_it_is_excavated() {
+    use iksph::opening::Excavation;
+    let transit = 2.0 / Elastic::new(2650.0, 60e9, 0.25).unwrap().p_wave_speed();
+    let worst = |hole: &mut dyn FnMut(Block) -> Block| {
+        let mut sim = block_with(hole, 0.0);
+        worst_kinetic_ratio(&mut sim, 2.0 * transit)
+    };
+    let intact = worst(&mut |b| b);
+    let supported = worst(&mut |b| b.excavation(Excavation::new(hole(), 1.0).unwrap()));
+    let free = worst(&mut |b| b.excavation(Excavation::new(hole(), 0.0).unwrap()));
+    // The support is the core's own pair force: the block with a supported hole stays as
+    // still as the intact block (the rollers' corners set both), and far below the same hole
+    // left free.
+    println!("intact {intact:.2e}, supported {supported:.2e}, free {free:.2e}");
+    // At the first step the rock around the supported hole moves exactly as in the intact
+    // block: the support is the core's pair force in the initial state.
+    let first = |hole: Option<f64>| {
+        let mut sim = block_with(
+            |b| match hole {
+                Some(t) => b.excavation(Excavation::new(self::hole(), t).unwrap()),
+                None => b,
+            },
+            0.0,
+        );
+        sim.run_steps(1).unwrap();
+        let x0 = sim.initial_positions().to_vec();
+        let v = sim.velocities().to_vec();
+        (x0, v)
+    };
+    let (xi, vi) = first(None);
+    let (xs, vs) = first(Some(1.0));
+    let (_, vf) = first(Some(0.0));
+    let near = |x: Vector| x.length() > 0.5 && x.length() < 0.5 + 0.15;
+    let (mut worst_s, mut worst_f, mut scale) = (0.0f64, 0.0f64, 0.0f64);
+    for (i, &x) in xi.iter().enumerate() {
+        if near(x) {
+            let k = xs.iter().position(|&y| y == x).unwrap();
+            worst_s = worst_s.max((vs[k] - vi[i]).length());
+            worst_f = worst_f.max((vf[k] - vi[i]).length());
+            scale = scale.max(vi[i].length());
+        }
+    }
+    println!(
+        "first step near the hole: supported {worst_s:.2e}, free {worst_f:.2e}, intact scale {scale:.2e} m/s"
+    );
+    assert!(
+        worst_s < 1e-9 * worst_f,
+        "supported {worst_s:.2e}, free {worst_f:.2e}"
+    );
+    assert!(supported < 1e-3, "supported {supported:.2e}");
+    assert!(
+        supported < 1.5 * intact + 1e-6,
+        "supported {supported:.2e}, intact {intact:.2e}"
+    );
+    assert!(
+        free > 30.0 * supported,
+        "free {free:.2e}, supported {supported:.2e}"
+    );
+}
+
+#[test]
+fn an_excavation_relaxed_or_delayed_ends_in_the_state_of_a_hole_cut_from_the_start() {
+    use iksph::opening::Excavation;
+    let hoop = |sim: &Simulation<_, _, _, _, _, _>| -> Vec<(Vector, f64)> {
+        let x0 = sim.initial_positions();
+        (0..x0.len())
+            .filter(|&i| x0[i].length() < 0.5 + 0.06)
+            .map(|i| {
+                let s = sim.stress(i);
+                let t = x0[i].y.atan2(x0[i].x);
+                let (c, sn) = (t.cos(), t.sin());
+                (x0[i], s.xx * sn * sn + s.yy * c * c - 2.0 * s.xy * sn * c)
+            })
+            .collect()
+    };
+    let transit = 2.0 / Elastic::new(2650.0, 60e9, 0.25).unwrap().p_wave_speed();
+    let end = 24.0;
+    let from_start = block_with(|b| b.excavation(Excavation::new(hole(), 0.0).unwrap()), end);
+    let delayed = block_with(
+        |b| b.excavation(Excavation::new(hole(), 2.0 * transit).unwrap()),
+        end,
+    );
+    let relaxed = block_with(
+        |b| {
+            b.excavation(
+                Excavation::new(hole(), 2.0 * transit)
+                    .unwrap()
+                    .with_relaxation(6.0 * transit)
+                    .unwrap(),
+            )
+        },
+        end,
+    );
+    let reference = hoop(&from_start);
+    let largest = reference.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+    assert!(
+        largest > 5e6,
+        "the wall carries the concentration: {largest:.3e}"
+    );
+    for (name, sim) in [("delayed", &delayed), ("relaxed", &relaxed)] {
+        assert_eq!(
+            sim.excavations().next().unwrap().2,
+            Vector::ZERO,
+            "{name}: released"
+        );
+        let other = hoop(sim);
+        assert_eq!(other.len(), reference.len());
+        let worst = reference
+            .iter()
+            .zip(&other)
+            .map(|(a, b)| (a.1 - b.1).abs() / largest)
+            .fold(0.0, f64::max);
+        // Elastic and static at the end: the path does not matter.
+        assert!(
+            worst < 0.01,
+            "{name}: wall hoop stresses differ by {:.2} % of the peak",
+            100.0 * worst
+        );
+        let still = sim.kinetic_energy() / sim.strain_energy();
+        println!("{name}: worst {:.3} %, KE/SE {still:.2e}", 100.0 * worst);
+        assert!(still < 1e-4, "{name}: E_kin/E_strain {still:.2e}");
+    }
+}
+
+#[test]
+fn a_tunnel_breakout_starts_where_the_hoop_stress_peaks() {
+    use iksph::tunnel::Breakout;
+    let mut support = Vec::new();
+    for ratio in [0.6, 0.8] {
+        let o = Breakout::granite(ratio, 10.0).unwrap().run().unwrap();
+        assert_eq!(o.failed_before, 0, "{ratio}: nothing fails while supported");
+        assert!(
+            o.kinetic_ratio_before < 1e-3,
+            "{ratio}: {:.2e}",
+            o.kinetic_ratio_before
+        );
+        // The crown and invert (90° from σ_1): the first failures within 20° of them.
+        assert!(
+            o.first_failure_angle_deg > 70.0,
+            "{ratio}: first failure at {:.1}°",
+            o.first_failure_angle_deg
+        );
+        assert!(
+            o.share_in_notches > 0.9,
+            "{ratio}: {:.2} of the failures in the notches",
+            o.share_in_notches
+        );
+        assert!(
+            (o.depth_crown - o.depth_invert).abs() < 0.1,
+            "{ratio}: symmetric notches"
+        );
+        println!("{o:?}");
+        support.push(o.support_at_first_failure);
+    }
+    // A larger σ_max/σ_c fails earlier in the relaxation (at a larger remaining support).
+    assert!(support[1] > support[0] + 0.1, "{support:?}");
+}
+
+#[test]
+fn the_tunnel_scene_is_the_library_breakout() {
+    use iksph::tunnel::Breakout;
+    let scene = Scene::tunnel_breakout(0.8, 10.0);
+    let mut shipped = Scene::example("tunnel_breakout").unwrap();
+    shipped.specimen.dx_m = scene.specimen.dx_m;
+    assert_eq!(
+        shipped, scene,
+        "the shipped scene is the same set-up at a/dx 20"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let text = scene.to_toml();
+    let run = iksph::scene::run(
+        &scene,
+        &text,
+        "tunnel.toml",
+        &iksph::scene::RunOptions::new(dir.path()),
+        &mut |_| {},
+    )
+    .unwrap();
+    let failed = run
+        .failures
+        .unwrap()
+        .modes
+        .iter()
+        .filter(|m| m.is_failed())
+        .count();
+    let lib = Breakout::granite(0.8, 10.0).unwrap().run().unwrap();
+    assert_eq!(run.particles, lib.particles);
+    // The same physics in another particle order: the same failures, to a few particles.
+    assert!(
+        (failed as f64 / lib.failed as f64 - 1.0).abs() < 0.05,
+        "scene {failed}, library {}",
+        lib.failed
+    );
+}
+
+#[test]
+fn excavations_are_checked_by_name() {
+    use iksph::opening::{Excavation, Opening};
+    assert!(Excavation::new(hole(), -1.0).is_err());
+    assert!(Excavation::new(hole(), f64::NAN).is_err());
+    assert!(
+        Excavation::new(hole(), 0.0)
+            .unwrap()
+            .with_relaxation(-1.0)
+            .is_err()
+    );
+    let far = Opening::circle(Vector::splat(10.0), 0.1).unwrap();
+    let sp = Specimen::rectangle(Vector::ZERO, Vector::ONE, 0.1).unwrap();
+    let e = Simulation::builder(sp)
+        .material(Material::elastic(paper_rock()))
+        .excavation(Excavation::new(far, 0.0).unwrap())
+        .build()
+        .err()
+        .expect("an opening outside the specimen is refused");
+    assert!(e.to_string().contains("opening"), "{e}");
+    // In a scene: the fields and their checks.
+    let mut scene = Scene::example("elastic_compression").unwrap();
+    let size = 0.05;
+    let spec = |at: Option<f64>, relax: Option<f64>| iksph::scene::OpeningSpec {
+        shape: iksph::scene::OpeningShape::Circle,
+        centre_m: Some([0.5 * size, 0.05]),
+        radius_m: Some(0.01),
+        semi_axes_m: None,
+        angle_deg: None,
+        vertices_m: None,
+        wall_height_m: None,
+        excavate_at_s: at,
+        relaxation_s: relax,
+    };
+    scene.openings = vec![spec(Some(-1.0), None)];
+    let err = scene
+        .plan()
+        .expect_err("a negative excavation time is refused");
+    assert!(
+        err.to_string().contains("openings[0].excavate_at_s"),
+        "{err}"
+    );
+    scene.openings = vec![spec(Some(1e-4), Some(1e-4))];
+    let plan = scene.check(&scene.to_toml(), "t.toml").unwrap();
+    assert!(
+        plan.effects.contains(&"excavation during the run"),
+        "{:?}",
+        plan.effects
+    );
+    assert!(
+        plan.warnings.iter().any(|w| w.contains("in_situ")),
+        "a stress-free body has nothing to relax: {:?}",
+        plan.warnings
     );
 }
