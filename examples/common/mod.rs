@@ -33,6 +33,11 @@ pub struct Flags {
 pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     let mut scene = Scene::example(name).expect("every example has a scene");
     if let Some(dx) = flags.dx {
+        scene = match name {
+            // The seam is 3 Δx thick at any spacing.
+            "layered_slope" => Scene::layered_slope(dx),
+            _ => scene,
+        };
         scene.specimen.dx_m = dx;
     }
     if let Some(rate) = flags.rate {

@@ -52,7 +52,7 @@ mod slope;
 
 pub use brazilian::Brazilian;
 pub use compression::Compression;
-pub use slope::{SLOPE_ZONE_M, Slope, SlopeObservations, SlopeSim};
+pub use slope::{SLOPE_ZONE_M, Slope, SlopeObservations, SlopeSim, WeakSeam};
 
 /// The paper's rock: ρ 2600 kg/m³, E 17 GPa, ν 0.14.
 pub fn paper_rock() -> Elastic {

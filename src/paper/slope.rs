@@ -266,3 +266,90 @@ impl Slope {
         crate::loading::run_curve(sim, opts, curve, observe)
     }
 }
+
+/// The paper slope's outline with one weak seam instead of the joint set (issue 17's layered
+/// slope): a straight band of thickness `thickness` through the face point `daylight`, dipping
+/// `dip` out of the face, with its own strength. The rock wedge above it — between the face,
+/// the top surface and the seam — can slide on it (planar failure, Hoek & Bray 1981, Ch. 7).
+///
+/// **Limit equilibrium.** Under gravity overloaded by F, the wedge of area A (weight
+/// `W = F ρ g A` per m) on a seam of length L (the seam's line from the face to the top) slides
+/// when `F ρ g A sin ψ = c L + F ρ g A cos ψ tan φ`, so
+///
+/// `F_c = c L / (ρ g A (sin ψ − cos ψ tan φ))`      (sin ψ > cos ψ tan φ; else it never slides),
+///
+/// with c, φ the seam's peak strength and ψ its dip ([`WeakSeam::critical_overload`]). No
+/// tension crack and no water; the seam's c and φ act over its whole length at once (no
+/// progressive failure).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WeakSeam {
+    /// Where the seam's centre line meets the slope face \[m\].
+    pub daylight: Vector,
+    /// Dip ψ from horizontal, rising into the slope (+x) \[rad\].
+    pub dip: f64,
+    /// Thickness \[m\].
+    pub thickness: f64,
+    /// The seam's strength.
+    pub strength: MohrCoulomb,
+}
+
+impl WeakSeam {
+    /// The default seam at spacing `dx`: through the face 5 m above the toe, dipping 45° (less
+    /// than the face's 60°, so it daylights: the wedge is free to slide), 3 Δx thick (wider than
+    /// the kernel support, 2.4 Δx, so the rock on its two sides does not interact across it),
+    /// c 30 kPa, φ 30°, σ_t 10 kPa. Its F_c is 1.05 ([`WeakSeam::critical_overload`] with the
+    /// paper rock).
+    ///
+    /// ```
+    /// use iksph::paper::{WeakSeam, paper_rock};
+    /// let seam = WeakSeam::default_for(0.35);
+    /// // The wedge: A = 132.08 m², L = 35.36 m; F_c = c L / (ρ g A (sin 45° − cos 45° tan 30°)).
+    /// let f = seam.critical_overload(paper_rock().density(), 9.81);
+    /// assert!((f - 1.0535).abs() < 1e-3, "{f}");
+    /// ```
+    pub fn default_for(dx: f64) -> Self {
+        let run = 5.0 / 60f64.to_radians().tan();
+        Self {
+            daylight: Vector::new(20.0 + run, 15.0),
+            dip: 45f64.to_radians(),
+            thickness: 3.0 * dx,
+            strength: MohrCoulomb::new(30e3, 30f64.to_radians(), 10e3).expect("valid strength"),
+        }
+    }
+
+    /// Unit vector along the seam, up-dip into the slope.
+    fn direction(&self) -> Vector {
+        Vector::new(self.dip.cos(), self.dip.sin())
+    }
+
+    /// The seam band as a polygon reaching past the specimen on both ends \[m\].
+    pub fn band(&self) -> Vec<Vector> {
+        let (d, half) = (self.direction(), 0.5 * self.thickness);
+        let n = Vector::new(-d.y, d.x) * half;
+        let (p0, p1) = (self.daylight - d * 5.0, self.daylight + d * 60.0);
+        vec![p0 - n, p1 - n, p1 + n, p0 + n]
+    }
+
+    /// The sliding wedge (face point, crest edge, where the seam meets the top surface y = 40).
+    pub fn wedge(&self) -> [Vector; 3] {
+        let crest = Slope::outline()[3];
+        let d = self.direction();
+        let top = self.daylight + d * ((crest.y - self.daylight.y) / d.y);
+        [self.daylight, crest, top]
+    }
+
+    /// The limit-equilibrium overload factor F_c of the wedge on the seam (see the type's docs)
+    /// for rock density `density` \[kg/m³\] and gravity `g` \[m/s²\]; infinite if it cannot
+    /// slide.
+    pub fn critical_overload(&self, density: f64, g: f64) -> f64 {
+        let [a, b, c] = self.wedge();
+        let area = 0.5 * ((b - a).perp_dot(c - a)).abs();
+        let length = (c - a).length();
+        let (s, co) = self.dip.sin_cos();
+        let drive = s - co * self.strength.friction_angle().tan();
+        if drive <= 0.0 {
+            return f64::INFINITY;
+        }
+        self.strength.cohesion() * length / (density * g * area * drive)
+    }
+}

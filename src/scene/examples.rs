@@ -181,6 +181,7 @@ pub(super) fn example(name: &str) -> Option<Scene> {
         "jointed_slope" => slope_scene(),
         "elastic_compression" => elastic_scene(),
         "tunnel_breakout" => tunnel_scene(0.8, 20.0),
+        "layered_slope" => layered_slope_scene(0.35),
         _ => return None,
     })
 }
@@ -221,7 +222,12 @@ fn brazilian_scene() -> Scene {
 }
 
 fn slope_scene() -> Scene {
-    let sl = Slope::new(0.35);
+    slope_scene_at(0.35)
+}
+
+/// The jointed slope's scene at spacing `dx` \[m\].
+fn slope_scene_at(dx: f64) -> Scene {
+    let sl = Slope::new(dx);
     let mut s = base_scene(
         "jointed_slope",
         "Jointed rock slope under gravity overloading (paper Sec. 5.4, our reconstruction): 30 m at 60 deg, joint set J1 dipping 35 deg out of the face.",
@@ -325,5 +331,29 @@ pub(super) fn tunnel_scene(ratio: f64, radius_over_dx: f64) -> Scene {
     s.time.end_time_s = Some(t_end);
     s.output.sample_every_steps = 50;
     s.output.frame_every_steps = 500;
+    s
+}
+
+/// The jointed slope's geometry, rock and loading with one weak seam instead of the joints
+/// ([`crate::paper::WeakSeam::default_for`]), at spacing `dx` \[m\].
+pub(super) fn layered_slope_scene(dx: f64) -> Scene {
+    use super::spec::RegionSpec;
+    let seam = crate::paper::WeakSeam::default_for(dx);
+    let rock = crate::paper::paper_rock();
+    let mut s = slope_scene_at(dx);
+    s.name = "layered_slope".into();
+    s.description = format!(
+        "The paper slope (30 m at 60 deg) with a weak seam instead of the joints: {:.2} m thick, dipping 45 deg out of the face 5 m above the toe, c 30 kPa, phi 30 deg; limit equilibrium slides the wedge above it at overload {:.2}.",
+        seam.thickness,
+        seam.critical_overload(rock.density(), 9.81)
+    );
+    s.fissures.clear();
+    s.regions = vec![RegionSpec {
+        vertices_m: Some(seam.band().iter().map(|p| [p.x, p.y]).collect()),
+        cohesion_pa: Some(seam.strength.cohesion()),
+        friction_angle_deg: Some(deg(seam.strength.friction_angle())),
+        tensile_strength_pa: Some(seam.strength.tensile_strength()),
+        ..RegionSpec::default()
+    }];
     s
 }

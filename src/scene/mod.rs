@@ -228,7 +228,7 @@ impl Scene {
 
     /// The starter scene of an example (`iksph new NAME`): `single_flaw`, `two_flaws`,
     /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope`, `elastic_compression`,
-    /// `biaxial` or `tunnel_breakout`.
+    /// `biaxial`, `tunnel_breakout` or `layered_slope`.
     /// `None` for another name.
     pub fn example(name: &str) -> Option<Self> {
         examples::example(name)
@@ -248,8 +248,14 @@ impl Scene {
         examples::tunnel_scene(ratio, radius_over_dx)
     }
 
+    /// The `layered_slope` scene at spacing `dx` \[m\] (the seam 3 Δx thick;
+    /// [`crate::paper::WeakSeam::default_for`]).
+    pub fn layered_slope(dx: f64) -> Self {
+        examples::layered_slope_scene(dx)
+    }
+
     /// Names accepted by [`Scene::example`].
-    pub const EXAMPLES: [&'static str; 9] = [
+    pub const EXAMPLES: [&'static str; 10] = [
         "single_flaw",
         "two_flaws",
         "flaw_array",
@@ -259,5 +265,6 @@ impl Scene {
         "elastic_compression",
         "biaxial",
         "tunnel_breakout",
+        "layered_slope",
     ];
 }

@@ -170,7 +170,7 @@ fn perturbed(
 /// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set; platens,
 /// gravity, PDSM modes), the base the value fuzzer perturbs, in the order of
 /// [`Scene::EXAMPLES`].
-const BASES: [&str; 9] = [
+const BASES: [&str; 10] = [
     GOOD,
     include_str!("../../scenes/two_flaws.toml"),
     include_str!("../../scenes/flaw_array.toml"),
@@ -180,6 +180,7 @@ const BASES: [&str; 9] = [
     include_str!("../../scenes/elastic_compression.toml"),
     include_str!("../../scenes/biaxial.toml"),
     include_str!("../../scenes/tunnel_breakout.toml"),
+    include_str!("../../scenes/layered_slope.toml"),
 ];
 
 /// `scene` with its lattice spacing `dx_m` `factor` times coarser, so the perturbed scenes that

@@ -21,6 +21,14 @@ fn hydrostatic_block() -> Specimen {
         .with_in_situ(&field, rock.poisson_ratio())
 }
 
+/// Run `scene` as `iksph run` does, into a temporary folder.
+fn run_scene(scene: &Scene) -> iksph::scene::RunOutcome {
+    let dir = tempfile::tempdir().unwrap();
+    let text = scene.to_toml();
+    let opts = iksph::scene::RunOptions::new(dir.path());
+    iksph::scene::run(scene, &text, "scene.toml", &opts, &mut |_| {}).unwrap()
+}
+
 /// Largest E_kin/E_strain while stepping to `t_end`, sampled every 20 steps.
 fn worst_kinetic_ratio(sim: &mut dyn SimulationView, t_end: f64) -> f64 {
     let mut worst = 0.0f64;
@@ -542,10 +550,7 @@ fn layered_modulus(regions: Vec<iksph::scene::RegionSpec>) -> f64 {
     s.output.vtk = false;
     s.output.png = false;
     s.output.frame_every_steps = 0;
-    let text = s.to_toml();
-    let dir = tempfile::tempdir().unwrap();
-    let opts = iksph::scene::RunOptions::new(dir.path());
-    let out = iksph::scene::run(&s, &text, "layers.toml", &opts, &mut |_| {}).unwrap();
+    let out = run_scene(&s);
     let pts: Vec<(f64, f64)> = out
         .record
         .samples
@@ -657,7 +662,7 @@ fn a_brazilian_disc_fails_along_a_weak_seam_near_its_loaded_diameter() {
     // sixth of the rock's cohesion and a quarter of its tensile strength (Δx 1 mm; the intact
     // disc carries 165.9 kN/m here, its crack on the diameter). Measured: 42.0 kN/m, every
     // failure on the seam (docs/rock-tests.md).
-    use iksph::scene::{RegionSpec, RunOptions};
+    use iksph::scene::RegionSpec;
     let beta = 10f64.to_radians();
     let (d, n) = (
         Vector::new(beta.sin(), beta.cos()),
@@ -678,16 +683,7 @@ fn a_brazilian_disc_fails_along_a_weak_seam_near_its_loaded_diameter() {
         tensile_strength_pa: Some(0.5e6),
         ..Default::default()
     }];
-    let text = s.to_toml();
-    let dir = tempfile::tempdir().unwrap();
-    let out = iksph::scene::run(
-        &s,
-        &text,
-        "seam.toml",
-        &RunOptions::new(dir.path()),
-        &mut |_| {},
-    )
-    .unwrap();
+    let out = run_scene(&s);
     let peak = out.record.peak_sample().stress;
     assert!(
         peak < 0.5 * 165.9e3,
@@ -918,16 +914,7 @@ fn the_tunnel_scene_is_the_library_breakout() {
         shipped, scene,
         "the shipped scene is the same set-up at a/dx 20"
     );
-    let dir = tempfile::tempdir().unwrap();
-    let text = scene.to_toml();
-    let run = iksph::scene::run(
-        &scene,
-        &text,
-        "tunnel.toml",
-        &iksph::scene::RunOptions::new(dir.path()),
-        &mut |_| {},
-    )
-    .unwrap();
+    let run = run_scene(&scene);
     let failed = run
         .failures
         .unwrap()
@@ -998,5 +985,44 @@ fn excavations_are_checked_by_name() {
         plan.warnings.iter().any(|w| w.contains("in_situ")),
         "a stress-free body has nothing to relax: {:?}",
         plan.warnings
+    );
+}
+
+#[test]
+fn a_slope_with_a_weak_seam_fails_in_the_seam_first() {
+    use iksph::paper::WeakSeam;
+    use iksph::specimen::point_in_polygon;
+    let dx = 0.7;
+    let mut scene = Scene::layered_slope(dx);
+    assert_eq!(
+        Scene::example("layered_slope"),
+        Some(Scene::layered_slope(0.35))
+    );
+    // To overload 0.6: past the seam's first failures, before the slope mobilises.
+    scene.stop.max_strain = Some(0.6);
+    let run = run_scene(&scene);
+    let f = run.failures.unwrap();
+    let band = WeakSeam::default_for(dx).band();
+    let first = |in_seam: bool| {
+        (0..f.positions.len())
+            .filter(|&i| f.modes[i].is_failed())
+            .filter(|&i| point_in_polygon(f.positions[i], &band) == in_seam)
+            .map(|i| f.times[i])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (seam, rock) = (first(true), first(false));
+    // λ = 1 /s: the time is the overload factor. Measured: 0.244 and 0.420.
+    assert!(seam < 0.35, "the seam first fails at F_o {seam:.3}");
+    assert!(
+        rock > seam + 0.1,
+        "the rock first fails at F_o {rock:.3}, the seam at {seam:.3}"
+    );
+    let shear_in_seam = (0..f.positions.len())
+        .filter(|&i| f.modes[i] == FailureMode::Shear)
+        .filter(|&i| point_in_polygon(f.positions[i], &band))
+        .count();
+    assert!(
+        shear_in_seam >= 20,
+        "{shear_in_seam} seam particles failed in shear"
     );
 }
