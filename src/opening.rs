@@ -29,7 +29,9 @@
 //! small in rock). Only particles within the kernel support of the core carry it. Its work is
 //! not in the energy equation. The plain gradient is used: with the corrected momentum
 //! ([`Builder::corrected_momentum`](crate::simulation::Builder::corrected_momentum)) or a core
-//! within 2h of a mirror wall (its ghosts' share) the balance before t_e is approximate.
+//! within 2h of a mirror wall (its ghosts' share) the balance before t_e is approximate, and so
+//! it is next to a particle that starts failed (PDSM `Flag`), whose stress the support does not
+//! degrade as the coupling does.
 //!
 //! Shapes (lengths in m, angles in rad, counter-clockwise from +x):
 //! - [`Opening::Circle`]: `|x − c| < r`;
