@@ -33,7 +33,10 @@ struct Flags {
     /// σ_max/σ_c of each run, comma-separated.
     #[arg(long, value_delimiter = ',', default_values_t = [0.6, 0.8, 1.0])]
     ratios: Vec<f64>,
-    /// `square` (default) or `hexagonal`.
+    /// `square` (default), `hexagonal` or `jittered` (f = 0.2, seed 1). Neither of the others
+    /// holds the in-situ stress in this set-up (docs/rock-tests.md): the hexagonal packing's
+    /// staggered side faces do not suit the mirror-wall rollers, and on the jittered packing
+    /// plain SPH's divergence of the 64 MPa field breaks the rock before the excavation.
     #[arg(long, default_value = "square")]
     packing: String,
     /// Output folder.
@@ -66,7 +69,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         run.packing = match flags.packing.as_str() {
             "square" => iksph::specimen::Packing::Square,
             "hexagonal" => iksph::specimen::Packing::Hexagonal,
-            other => return Err(format!("--packing: square or hexagonal, got {other:?}").into()),
+            "jittered" => iksph::specimen::Packing::Jittered {
+                fraction: 0.2,
+                seed: 1,
+            },
+            other => {
+                return Err(
+                    format!("--packing: square, hexagonal or jittered, got {other:?}").into(),
+                );
+            }
         };
         let a = run.radius;
         let dx = a / run.radius_over_dx;

@@ -428,7 +428,7 @@ impl Supports {
 
     /// Per excavation: its spec, the particles its support acts on and the total support
     /// force of the last evaluation \[N/m\].
-    pub(crate) fn walls(&self) -> impl Iterator<Item = (&Excavation, &[u32], Vector)> + '_ {
+    pub(crate) fn supports(&self) -> impl Iterator<Item = (&Excavation, &[u32], Vector)> + '_ {
         self.supports
             .iter()
             .map(|s| (&s.spec, s.ids.as_slice(), s.total))

@@ -47,7 +47,21 @@ pub fn martin_depth(ratio: f64) -> f64 {
 /// The radius over a out to which Kirsch's elastic stresses along the direction of the largest
 /// hoop stress satisfy `σ_1 − σ_3 ≥ strength` (the "brittle" Hoek–Brown analysis of Martin et
 /// al. 1999 with `strength = √s σ_c`), for the far field σ_1 (major), K0 σ_1, with
-/// `σ_max = (3 − K0) σ_1 = ratio σ_c`. Returns 1 when the wall does not fail.
+/// `σ_max = (3 − K0) σ_1 = ratio σ_c`, all as compression-positive magnitudes over σ_c (Kirsch's
+/// stresses are linear in the far field, so the sign convention cancels in σ_θθ − σ_rr).
+/// Returns 1 when the wall does not fail.
+///
+/// ```
+/// use iksph::tunnel::{elastic_depth, martin_depth};
+/// // K0 = 0.5, √0.11 ≈ 0.332: the depths next to Martin et al.'s line (an independent
+/// // bisection of Kirsch's σ_θθ − σ_rr along the crown axis gives 1.271, 1.483, 1.738).
+/// for (ratio, want) in [(0.6, 1.271), (0.8, 1.483), (1.0, 1.738)] {
+///     let r = elastic_depth(ratio, 0.5, 0.332);
+///     assert!((r - want).abs() < 1e-3, "{ratio}: {r}");
+///     assert!((r - martin_depth(ratio)).abs() < 0.04);
+/// }
+/// assert_eq!(elastic_depth(0.3, 0.5, 0.332), 1.0); // the wall holds
+/// ```
 pub fn elastic_depth(ratio: f64, k0: f64, strength_over_ucs: f64) -> f64 {
     let s1 = ratio / (3.0 - k0);
     // Along the direction of σ_max: the point at angle 90° from σ_1.

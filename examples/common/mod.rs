@@ -31,15 +31,11 @@ pub struct Flags {
 
 /// The scene of example `name` with the flags applied, and its output folder.
 pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
-    let mut scene = Scene::example(name).expect("every example has a scene");
-    if let Some(dx) = flags.dx {
-        scene = match name {
-            // The seam is 3 Δx thick at any spacing.
-            "layered_slope" => Scene::layered_slope(dx),
-            _ => scene,
-        };
-        scene.specimen.dx_m = dx;
+    let mut scene = match flags.dx {
+        Some(dx) => Scene::example_at(name, dx),
+        None => Scene::example(name),
     }
+    .expect("every example has a scene");
     if let Some(rate) = flags.rate {
         match (&mut scene.platens, &mut scene.gravity) {
             (Some(p), _) => p.speed_m_s = rate,

@@ -155,6 +155,18 @@ pub(super) fn biaxial(dx: f64, sigma3: f64) -> Scene {
     )
 }
 
+/// The starter scene of example `name` at spacing `dx`, its Δx-set geometry rebuilt
+/// ([`Scene::example_at`]).
+pub(super) fn example_at(name: &str, dx: f64) -> Option<Scene> {
+    let mut s = match name {
+        "layered_slope" => layered_slope_scene(dx),
+        "tunnel_breakout" => tunnel_scene(0.8, 1.0 / dx),
+        _ => example(name)?,
+    };
+    s.specimen.dx_m = dx;
+    Some(s)
+}
+
 /// The starter scene of example `name`, at the example's default resolution (80 × 160 lattices
 /// for the three flawed rectangles: Δx = 0.625, 0.9525 and 1.875 mm).
 pub(super) fn example(name: &str) -> Option<Scene> {

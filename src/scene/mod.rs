@@ -234,6 +234,14 @@ impl Scene {
         examples::example(name)
     }
 
+    /// The starter scene of example `name` at spacing `dx` \[m\]: the scene of
+    /// [`Scene::example`] with `dx_m` replaced, and, where its geometry is set in Δx, that
+    /// geometry rebuilt (`layered_slope`: the seam 3 Δx thick; `tunnel_breakout`: the block a
+    /// whole number of Δx). `None` for another name.
+    pub fn example_at(name: &str, dx: f64) -> Option<Self> {
+        examples::example_at(name, dx)
+    }
+
     /// The `biaxial` scene at Δx `dx` \[m\] and confinement `sigma3` \[Pa\] (σ3 = 0: the
     /// uniaxial test; `Scene::example("biaxial")` is Δx 1.25 mm, 5 MPa): the scene of
     /// [`crate::paper::Compression::biaxial`], field for field, its stop strain scaled with

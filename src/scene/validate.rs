@@ -161,7 +161,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     }
     let regions = regions(scene, &mut specimen, crack_band.as_ref(), &rock, dx)?;
     specimen.sort_spatially();
-    let (excavations, excavated) = excavation_walls(excavations, &specimen)?;
+    let (excavations, excavated) = timed_openings(excavations, &specimen)?;
     let walls = walls(scene, &specimen, &rock, dx)?;
     let confinement = confinement(scene)?;
     if let Some(field) = in_situ(scene, &rock, specimen.bounds().1.y)? {
@@ -525,7 +525,7 @@ fn regions(
 
 /// The openings excavated during the run, each holding at least one particle and all of them
 /// leaving some, with the number of particles they remove.
-fn excavation_walls(
+fn timed_openings(
     timed: Vec<(String, crate::opening::Excavation)>,
     specimen: &Specimen,
 ) -> Check<(Vec<crate::opening::Excavation>, usize)> {

@@ -229,7 +229,7 @@ where
     pub fn excavations(
         &self,
     ) -> impl Iterator<Item = (&crate::opening::Excavation, &[u32], Vector)> + '_ {
-        self.supports.walls()
+        self.supports.supports()
     }
 
     /// The confinement ([`Builder::confinement`](super::Builder::confinement)), if any.

@@ -914,6 +914,12 @@ fn the_tunnel_scene_is_the_library_breakout() {
         shipped, scene,
         "the shipped scene is the same set-up at a/dx 20"
     );
+    assert_eq!(
+        Scene::example_at("tunnel_breakout", 0.1),
+        Some(scene.clone())
+    );
+    let flaw = Scene::example_at("single_flaw", 2.5e-3).unwrap();
+    assert_eq!(flaw.specimen.dx_m, 2.5e-3);
     let run = run_scene(&scene);
     let failed = run
         .failures
@@ -998,6 +1004,8 @@ fn a_slope_with_a_weak_seam_fails_in_the_seam_first() {
         Scene::example("layered_slope"),
         Some(Scene::layered_slope(0.35))
     );
+    // `--dx` of the examples rebuilds the seam at 3 Δx.
+    assert_eq!(Scene::example_at("layered_slope", dx), Some(scene.clone()));
     // To overload 0.6: past the seam's first failures, before the slope mobilises.
     scene.stop.max_strain = Some(0.6);
     let run = run_scene(&scene);
