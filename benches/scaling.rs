@@ -104,7 +104,7 @@ type Field = fn(&PassTimes) -> f64;
 fn pass(c: &mut Criterion) {
     let passes: [(&str, Field); 9] = [
         ("neighbours", |t| t.neighbours),
-        ("kernel", |t| t.kernel),
+        ("dummies", |t| t.dummies),
         ("particles", |t| t.particles),
         ("momentum", |t| t.momentum),
         ("kick_and_energy", |t| t.kick_and_energy),

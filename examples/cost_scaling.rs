@@ -91,6 +91,27 @@ fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64, PassTimes) {
     })
 }
 
+/// The passes' names and their seconds in `times`.
+fn pass_shares(times: &PassTimes) -> [(&'static str, f64); 9] {
+    [
+        (
+            "momentum pass (stress divergence, effects, ghosts)",
+            times.momentum,
+        ),
+        (
+            "gradient pass (velocity gradient, continuity)",
+            times.gradient,
+        ),
+        ("dummy walls (locate, interpolate)", times.dummies),
+        ("particle pass (EOS, σ/ρ²)", times.particles),
+        ("drift (ρ, objective stress update, x)", times.drift),
+        ("kick and energy", times.kick_and_energy),
+        ("failure pass", times.failure),
+        ("health check", times.health),
+        ("neighbour list (reuse check, rebuilds)", times.neighbours),
+    ]
+}
+
 fn peak_rss_kib() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
@@ -106,11 +127,34 @@ struct Flags {
     /// Rewrite docs/performance.md and its picture.
     #[arg(long)]
     write_docs: bool,
+    /// Run one size only: the lattice closest to this many particles (≈ 2 nx² for an nx × 2nx
+    /// lattice), and print its rate (for instruction counts under callgrind).
+    #[arg(long)]
+    particles: Option<usize>,
 }
 
 fn main() {
-    let Flags { steps, write_docs } = <Flags as clap::Parser>::parse();
+    let Flags {
+        steps,
+        write_docs,
+        particles,
+    } = <Flags as clap::Parser>::parse();
     let threads = rayon::current_num_threads();
+    if let Some(n) = particles {
+        let nx = ((n as f64 / 2.0).sqrt().round() as usize).max(4);
+        let (n, secs, times) = run(nx, steps, threads);
+        let rate = n as f64 * steps as f64 / secs;
+        let total = times.total();
+        for (name, t) in pass_shares(&times) {
+            println!("{:5.1} % {name}", 100.0 * t / total);
+        }
+        println!(
+            "{nx}×{} lattice, {n} particles, {steps} steps, {threads} threads: {secs:.3} s",
+            2 * nx
+        );
+        println!("particle-steps/s at {n}: {rate:.4e}");
+        return;
+    }
     let mut rows = Vec::new();
     println!("{steps} steps per size, {threads} threads");
     println!(
@@ -153,25 +197,8 @@ fn main() {
         println!("peak resident memory: {b:.0} bytes per particle (whole process, largest size)");
     }
     let total = times.total();
-    let shares = [
-        (
-            "momentum pass (stress divergence, effects, ghosts)",
-            times.momentum,
-        ),
-        (
-            "gradient pass (velocity gradient, continuity)",
-            times.gradient,
-        ),
-        ("kernel pass (∇W per slot)", times.kernel),
-        ("particle pass (EOS, σ/ρ²)", times.particles),
-        ("drift (ρ, objective stress update, x)", times.drift),
-        ("kick and energy", times.kick_and_energy),
-        ("failure pass", times.failure),
-        ("health check", times.health),
-        ("neighbour list (reuse check, rebuilds)", times.neighbours),
-    ];
     let mut table = String::from("| pass | share of the step |\n|---|---|\n");
-    for (name, t) in shares {
+    for (name, t) in pass_shares(&times) {
         table.push_str(&format!("| {name} | {:.1} % |\n", 100.0 * t / total));
     }
     println!("where the time goes at {n_big} particles:\n{table}");

@@ -393,8 +393,6 @@ where
             de,
             ra,
             nl: NeighbourList::default(),
-            grad: Vec::new(),
-            wslot: Vec::new(),
             geometry: Vec::new(),
             dum: Default::default(),
             profile: None,
@@ -530,6 +528,7 @@ fn arrays<F: FailureCriterion, X: Effect>(
         velocity_gradient: vec![Matrix::ZERO; n],
         correction: Vec::new(),
         pmat: vec![Matrix::ZERO; n],
+        volume: vec![0.0; n],
         scratch: if X::PREPARE {
             vec![X::Scratch::default(); n]
         } else {

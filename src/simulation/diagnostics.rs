@@ -34,8 +34,9 @@ pub struct PairStatistics {
 pub struct PassTimes {
     /// Neighbour-list reuse check and rebuilds.
     pub neighbours: f64,
-    /// Kernel gradients (and values) per neighbour slot.
-    pub kernel: f64,
+    /// Dummy walls: locating the dummies, interpolating their density and velocity (0 without
+    /// dummy walls; the kernel gradients are computed inside the pair passes).
+    pub dummies: f64,
     /// Particle pass: EOS, signal speed, stress over ρ², effect `prepare`.
     pub particles: f64,
     /// Momentum pass with the effects' pair terms and mirror ghosts, wall reactions.
@@ -58,7 +59,7 @@ impl PassTimes {
     /// Sum of all passes \[s\].
     pub fn total(&self) -> f64 {
         self.neighbours
-            + self.kernel
+            + self.dummies
             + self.particles
             + self.momentum
             + self.kick_and_energy

@@ -154,8 +154,6 @@ pub struct Simulation<
     /// v^{n-1/2} during the energy pass (empty unless `ENERGY`).
     v_old: Vec<Vector>,
     nl: NeighbourList,
-    grad: Vec<Vector>,
-    wslot: Vec<f64>,
     geometry: Vec<WallGeometry>,
     /// Dummy-lattice walls' state (empty unless a wall is a dummy wall).
     dum: dummy::Dummies,
@@ -221,6 +219,8 @@ struct Derived<S> {
     correction: Vec<Matrix>,
     /// P_i = σ_i / ρ_i² (in-plane); P_i B_i with the corrected momentum.
     pmat: Vec<Matrix>,
+    /// V_i = m_i / ρ_i of this step's particle pass \[m²\] (the gradient pass's volumes).
+    volume: Vec<f64>,
     /// Empty unless an effect sets `PREPARE`.
     scratch: Vec<S>,
     /// Largest |μ_ij| of each particle in the last force evaluation \[m/s\] (empty unless an
@@ -310,12 +310,11 @@ where
         self.set_geometry(t);
         self.update_neighbours();
         clock.lap(&mut self.profile, |p| &mut p.neighbours);
-        self.kernel_pass();
         if self.dum.active() {
             self.locate_dummies();
             self.dummy_velocities(false);
         }
-        clock.lap(&mut self.profile, |p| &mut p.kernel);
+        clock.lap(&mut self.profile, |p| &mut p.dummies);
         if self.corrected_momentum {
             self.pass_correction();
         }
@@ -414,16 +413,6 @@ where
             usize::MAX
         } else {
             1
-        }
-    }
-
-    /// Rows per serial leaf of [`crate::neighbour::for_each_row_mut`].
-    #[inline]
-    fn grain(&self) -> usize {
-        if self.st.position.len() < SERIAL_BELOW {
-            usize::MAX
-        } else {
-            CHUNK
         }
     }
 

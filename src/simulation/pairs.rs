@@ -54,6 +54,17 @@ pub(super) enum Partner {
     Dummy(usize, usize),
 }
 
+/// The per-particle arrays a pair loop reads, each of the particle count's length (so that one
+/// bounds check on a neighbour index covers them all).
+pub(super) struct PairArrays<'a> {
+    x: &'a [Vector],
+    vel: &'a [Vector],
+    rho: &'a [f64],
+    mass: &'a [f64],
+    c: &'a [f64],
+    pm: &'a [Matrix],
+}
+
 /// `B = M⁻¹` of the Bonet–Lok moment matrix `M = Σ_j V_j ∇_iW_ij ⊗ (x_j − x_i)` over `count`
 /// non-zero gradients; the identity where fewer than 4 neighbours or det M ≤ 0.05 make the
 /// inverse ill-posed (an isolated or nearly isolated particle).
@@ -134,35 +145,52 @@ where
 
     #[inline]
     fn row_gradient_of<const MASKS: bool, const REUSE: bool>(&self, i: usize) -> (Matrix, f64) {
-        let (x, v, rho, mass) = (
-            &self.st.position,
-            &self.st.velocity,
-            &self.st.density,
-            &self.de.mass,
+        if self.correction && !REUSE {
+            self.row_gradient_with::<MASKS, REUSE, true>(i)
+        } else {
+            self.row_gradient_with::<MASKS, REUSE, false>(i)
+        }
+    }
+
+    /// [`Self::row_gradient`] with the moment matrix summed only when `CORRECT` (the
+    /// correction on and not reused).
+    #[inline]
+    fn row_gradient_with<const MASKS: bool, const REUSE: bool, const CORRECT: bool>(
+        &self,
+        i: usize,
+    ) -> (Matrix, f64) {
+        // Every array cut to the particle count: one bounds check per neighbour j.
+        let x = &self.st.position[..];
+        let n = x.len();
+        // V_j = m_j/ρ_j of the particle pass (ρ is that of this step until the drift).
+        let (v, vol, mass) = (
+            &self.st.velocity[..n],
+            &self.de.volume[..n],
+            &self.de.mass[..n],
         );
         let mut mom = Matrix::ZERO;
         let mut lraw = Matrix::ZERO;
         let mut craw = Matrix::ZERO;
         let mut count = 0usize;
-        let mut add = |x_ij: Vector, v_ij: Vector, g: Vector, m_j: f64, rho_j: f64| {
-            let vol = m_j / rho_j;
+        let mut add = |x_ij: Vector, v_ij: Vector, g: Vector, m_j: f64, vol: f64| {
             let vg = outer(v_ij, g);
-            if !REUSE {
+            if CORRECT {
                 mom += outer(g, -x_ij) * vol;
                 count += usize::from(g != Vector::ZERO);
             }
             lraw -= vg * vol;
             craw += vg * m_j;
         };
-        let range = self.nl.range(i);
-        let row = &self.nl.indices[range.clone()];
-        for (&j, &g) in row.iter().zip(&self.grad[range]) {
+        let row = self.nl.row(i);
+        for &j in row {
             let j = j as usize;
             let f = if MASKS { self.pair_factor(i, j) } else { 1.0 };
             if MASKS && f == 0.0 {
                 continue;
             }
-            add(x[i] - x[j], v[i] - v[j], g * f, mass[j], rho[j]);
+            let x_ij = x[i] - x[j];
+            let g = self.kernel.grad(x_ij, x_ij.length(), self.h);
+            add(x_ij, v[i] - v[j], g * f, mass[j], vol[j]);
         }
         if !self.geometry.is_empty() {
             for_each_ghost(&self.geometry, x, i, row, self.support, |w, j, x_ig, r| {
@@ -172,7 +200,7 @@ where
                 }
                 let vg = self.geometry[w].ghost_velocity(v[j]);
                 let g = self.kernel.grad(x_ig, r, self.h) * f;
-                add(x_ig, v[i] - vg, g, mass[j], rho[j]);
+                add(x_ig, v[i] - vg, g, mass[j], vol[j]);
             });
         }
         if self.dum.active() {
@@ -184,7 +212,7 @@ where
         }
         let b = if REUSE {
             self.de.correction[i]
-        } else if self.correction {
+        } else if CORRECT {
             correction_of(mom, count)
         } else {
             Matrix::IDENTITY
@@ -236,12 +264,13 @@ where
             mom += outer(g, -x_ij) * vol;
             count += usize::from(g != Vector::ZERO);
         };
-        let range = self.nl.range(i);
-        let row = &self.nl.indices[range.clone()];
-        for (&j, &g) in row.iter().zip(&self.grad[range]) {
+        let row = self.nl.row(i);
+        for &j in row {
             let j = j as usize;
             let f = if MASKS { self.pair_factor(i, j) } else { 1.0 };
-            add(x[i] - x[j], g * f, mass[j] / rho[j]);
+            let x_ij = x[i] - x[j];
+            let g = self.kernel.grad(x_ij, x_ij.length(), self.h);
+            add(x_ij, g * f, mass[j] / rho[j]);
         }
         if !self.geometry.is_empty() {
             for_each_ghost(&self.geometry, x, i, row, self.support, |_, j, x_ig, r| {
@@ -320,11 +349,27 @@ where
         }
     }
 
+    /// The per-particle arrays a pair loop reads, each cut to the particle count.
+    #[inline(always)]
+    fn pair_arrays<'a>(&'a self, vel: &'a [Vector]) -> PairArrays<'a> {
+        let x = &self.st.position[..];
+        let n = x.len();
+        PairArrays {
+            x,
+            vel: &vel[..n],
+            rho: &self.st.density[..n],
+            mass: &self.de.mass[..n],
+            c: &self.de.signal_speed[..n],
+            pm: &self.de.pmat[..n],
+        }
+    }
+
     /// The pair context of (i, j) for the effects' pair hooks.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn pair_ctx(
         &self,
+        a: &PairArrays,
         (i, j): (usize, usize),
         (x_ij, r_ij): (Vector, f64),
         v_ij: Vector,
@@ -333,7 +378,7 @@ where
         mask: f64,
         ghost: bool,
     ) -> PairCtx {
-        let (rho, mass, c) = (&self.st.density, &self.de.mass, &self.de.signal_speed);
+        let (rho, mass, c) = (a.rho, a.mass, a.c);
         PairCtx {
             i,
             j,
@@ -417,8 +462,7 @@ where
         a
     }
 
-    /// W(r) × the pair factor m for a ghost or a dummy (whose W is not stored per slot), where
-    /// an effect needs W; 0 otherwise.
+    /// W(r) × the pair factor m, where an effect needs W; 0 otherwise.
     #[inline(always)]
     fn w_on_the_fly(&self, r: f64, m: f64) -> f64 {
         if X::NEEDS_W {
@@ -464,43 +508,31 @@ where
         vel: &[Vector],
         mut f: G,
     ) {
-        let (x, mass) = (&self.st.position, &self.de.mass);
-        let pm = &self.de.pmat;
+        // Every array cut to the particle count: one bounds check per neighbour j.
+        let a = self.pair_arrays(vel);
+        let (x, mass, pm, vel) = (a.x, a.mass, a.pm, a.vel);
         let pi = pm[i];
         let si = self.scratch(i);
         // Run-time effects that are absent (`None`) skip their pair context.
         let pairs = X::PAIR && self.effects.pair_active();
         let masked = X::MASKED_PAIRS && self.effects.masked_pairs_active();
-        let range = self.nl.range(i);
-        let row = &self.nl.indices[range.clone()];
-        let base = range.start;
-        for (k, (&j, &g)) in row.iter().zip(&self.grad[range]).enumerate() {
+        let row = self.nl.row(i);
+        for &j in row {
             let j = j as usize;
             let m = if MASKS { self.pair_factor(i, j) } else { 1.0 };
             if MASKS && m == 0.0 && !masked {
                 continue;
             }
-            let g = g * m;
+            let x_ij = x[i] - x[j];
+            let r = x_ij.length();
+            let g = self.kernel.grad(x_ij, r, self.h) * m;
             let mut acc = PairAcc {
                 accel: (pi + pm[j]) * g * mass[j],
                 ..PairAcc::default()
             };
             if pairs {
-                let x_ij = x[i] - x[j];
-                let w = if X::NEEDS_W {
-                    self.wslot[base + k] * m
-                } else {
-                    0.0
-                };
-                let ctx = self.pair_ctx(
-                    (i, j),
-                    (x_ij, x_ij.length()),
-                    vel[i] - vel[j],
-                    g,
-                    w,
-                    m,
-                    false,
-                );
+                let w = self.w_on_the_fly(r, m);
+                let ctx = self.pair_ctx(&a, (i, j), (x_ij, r), vel[i] - vel[j], g, w, m, false);
                 self.effects.pair(&ctx, &si, &self.scratch(j), &mut acc);
             }
             f(Partner::Real(j), &acc);
@@ -524,7 +556,7 @@ where
             if pairs {
                 let wk = self.w_on_the_fly(r, m);
                 let v_ij = vel[i] - wall.ghost_velocity(vel[j]);
-                let ctx = self.pair_ctx((i, j), (x_ig, r), v_ij, g, wk, m, true);
+                let ctx = self.pair_ctx(&a, (i, j), (x_ig, r), v_ij, g, wk, m, true);
                 let sj = self.effects.mirror_scratch(&self.scratch(j), n);
                 self.effects.pair(&ctx, &si, &sj, &mut acc);
             }
@@ -566,6 +598,7 @@ where
                     m_j: m_d,
                     rho_j: self.dum.rho[d],
                     ..self.pair_ctx(
+                        &self.pair_arrays(vel),
                         (i, near),
                         (x_id, r),
                         vel[i] - self.dum.vel[d],
@@ -604,7 +637,10 @@ where
                 xs += acc.xsph;
             }
             if X::SIGNAL {
-                mu = mu.max(acc.mu);
+                // `f64::max` without its NaN handling (μ starts at 0, never NaN).
+                if acc.mu > mu {
+                    mu = acc.mu;
+                }
             }
             if let Partner::Ghost(w, _) | Partner::Dummy(w, _) = p {
                 wall_force[w] += acc.accel * m_i;

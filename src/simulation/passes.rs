@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::failure::{FailureCriterion, FailureInput, FailureMode};
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Stress, Vector};
-use crate::neighbour::{NeighbourSearch, for_each_row_mut};
+use crate::neighbour::NeighbourSearch;
 use crate::physics::jaumann_update;
 use rayon::prelude::*;
 
@@ -26,6 +26,7 @@ where
     /// Rebuild the neighbour list with radius `support + skin` when a particle may have moved
     /// into another's support since the last build (Verlet list: when twice the largest
     /// displacement exceeds the skin). Pairs in the skin have W = ∇W = 0 and contribute nothing.
+    #[inline(never)]
     pub(super) fn update_neighbours(&mut self) {
         let stale = self.nl.is_empty()
             || self.skin == 0.0
@@ -67,6 +68,7 @@ where
         }
     }
 
+    #[inline(never)]
     pub(super) fn kick(&mut self, h: f64) {
         let min = self.min_elems();
         self.st
@@ -79,6 +81,7 @@ where
 
     /// ρ, S and x to t_{n+1}; S by the objective update [`jaumann_update`] of the Jaumann rate
     /// (PHYSICS.md A.8).
+    #[inline(never)]
     pub(super) fn drift(&mut self, dt: f64) {
         let min = self.min_elems();
         let (s, r) = (&mut self.st, &self.ra);
@@ -160,42 +163,8 @@ where
         }
     }
 
-    /// ∇W (and W when an effect needs it) per neighbour slot.
-    pub(super) fn kernel_pass(&mut self) {
-        let (x, h, k) = (&self.st.position, self.h, self.kernel);
-        self.grad.resize(self.nl.pairs(), Vector::ZERO);
-        let grain = self.grain();
-        for_each_row_mut(
-            &mut self.grad,
-            &self.nl.offsets,
-            grain,
-            &|i, row: &mut [Vector]| {
-                let xi = x[i];
-                let nb = self.nl.row(i);
-                for (g, &j) in row.iter_mut().zip(nb) {
-                    let x_ij = xi - x[j as usize];
-                    *g = k.grad(x_ij, x_ij.length(), h);
-                }
-            },
-        );
-        if X::NEEDS_W {
-            self.wslot.resize(self.nl.pairs(), 0.0);
-            for_each_row_mut(
-                &mut self.wslot,
-                &self.nl.offsets,
-                grain,
-                &|i, row: &mut [f64]| {
-                    let xi = x[i];
-                    let nb = self.nl.row(i);
-                    for (w, &j) in row.iter_mut().zip(nb) {
-                        *w = k.w((xi - x[j as usize]).length(), h);
-                    }
-                },
-            );
-        }
-    }
-
     /// The smoothed deformation gradients F_i of the hourglass control, at x^n.
+    #[inline(never)]
     pub(super) fn pass_deformation(&mut self) {
         let mut f = std::mem::take(&mut self.de.deformation);
         self.matrix_rows(&mut f, Self::row_deformation);
@@ -203,6 +172,7 @@ where
     }
 
     /// Correction pass (only with the corrected momentum): `B_i` at x^n, ρ^n.
+    #[inline(never)]
     pub(super) fn pass_correction(&mut self) {
         let mut b = std::mem::take(&mut self.de.correction);
         self.matrix_rows(&mut b, Self::row_correction);
@@ -221,6 +191,7 @@ where
             });
     }
 
+    #[inline(never)]
     pub(super) fn pass_gradient(&mut self) {
         let mut lg = std::mem::take(&mut self.de.velocity_gradient);
         let mut dr = std::mem::take(&mut self.ra.density);
@@ -239,11 +210,14 @@ where
         self.ra.density = dr;
     }
 
-    /// Particle pass A: EOS, signal speed, `P_i = σ_i/ρ_i²`, effect `prepare`.
+    /// Particle pass A: EOS, signal speed, `P_i = σ_i/ρ_i²`, volume `V_i = m_i/ρ_i`, effect
+    /// `prepare`.
+    #[inline(never)]
     pub(super) fn pass_particles(&mut self, t: f64) {
         let mut p = std::mem::take(&mut self.de.pressure);
         let mut c = std::mem::take(&mut self.de.signal_speed);
         let mut pm = std::mem::take(&mut self.de.pmat);
+        let mut vol = std::mem::take(&mut self.de.volume);
         let mut sc = std::mem::take(&mut self.de.scratch);
         let nch = p.len().div_ceil(CHUNK);
         let min = self.min_chunks();
@@ -252,16 +226,18 @@ where
             p.par_chunks_mut(CHUNK),
             c.par_chunks_mut(CHUNK),
             pm.par_chunks_mut(CHUNK),
+            vol.par_chunks_mut(CHUNK),
             chunks(&mut sc, 1, nch),
         )
             .into_par_iter()
             .with_min_len(min)
             .enumerate()
-            .for_each(|(ch, (p, c, pm, sc))| {
+            .for_each(|(ch, (p, c, pm, vol, sc))| {
                 for r in 0..p.len() {
                     let i = ch * CHUNK + r;
                     let mat = &this.materials[this.de.material[i] as usize];
                     let rho = this.st.density[i];
+                    vol[r] = this.de.mass[i] / rho;
                     let e = if X::ENERGY { this.st.energy[i] } else { 0.0 };
                     let pt = mat.eos.evaluate(rho, e);
                     p[r] = pt.pressure;
@@ -282,9 +258,11 @@ where
         self.de.pressure = p;
         self.de.signal_speed = c;
         self.de.pmat = pm;
+        self.de.volume = vol;
         self.de.scratch = sc;
     }
 
+    #[inline(never)]
     pub(super) fn pass_momentum(&mut self, t: f64) {
         let mut acc = std::mem::take(&mut self.ra.acceleration);
         let mut xs = std::mem::take(&mut self.ra.xsph);
@@ -333,6 +311,7 @@ where
     /// `v^{n+1/2} = v^{n−1/2} + k a^n` and `v̄ = (v^{n−1/2} + v^{n+1/2})/2`. Then
     /// `Σ m (½|v^{n+1/2}|² + e)` changes only by round-off: the discrete kinetic-energy change
     /// `k Σ_i m_i v̄_i·a_i` is exactly balanced pair by pair.
+    #[inline(never)]
     pub(super) fn pass_energy(&mut self, kick: f64) {
         let mut e = std::mem::take(&mut self.st.energy);
         let min = self.min_elems();
@@ -362,6 +341,7 @@ where
     }
 
     /// Failure pass: check every intact particle on its end-of-step stress; irreversible.
+    #[inline(never)]
     pub(super) fn failure_pass(&mut self) {
         let mut mode = std::mem::take(&mut self.fr.mode);
         let mut time = std::mem::take(&mut self.fr.time);
@@ -528,6 +508,7 @@ where
     /// The numerical-health check: the first non-finite velocity, position, density, stress or
     /// energy ([`Error::NonFinite`]), else the first particle outside the domain
     /// ([`Error::ParticleEscaped`]).
+    #[inline(never)]
     pub(super) fn check_health(&self) -> Result<()> {
         let s = &self.st;
         let (lo, hi) = self.domain;
