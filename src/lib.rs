@@ -79,6 +79,7 @@ mod math;
 pub mod neighbour;
 pub mod opening;
 pub mod paper;
+pub mod peers;
 pub mod physics;
 #[cfg(feature = "report")]
 pub mod report;

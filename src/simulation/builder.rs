@@ -388,6 +388,8 @@ where
             step: 0,
             last_dt: 0.0,
             v_old: Vec::new(),
+            pair_accel: Vec::new(),
+            pair_stride: 0,
             st,
             fr,
             de,

@@ -153,6 +153,12 @@ pub struct Simulation<
     ra: Rates,
     /// v^{n-1/2} during the energy pass (empty unless `ENERGY`).
     v_old: Vec<Vector>,
+    /// The momentum pass's pair accelerations `a_ij` of the neighbour slots, for the energy pass
+    /// (empty unless `ENERGY`): chunk c of [`CHUNK`] rows holds its slots at
+    /// `c · pair_stride + (offsets[i] − offsets[c · CHUNK])`.
+    pair_accel: Vec<Vector>,
+    /// Slots per chunk of `pair_accel` (the largest chunk's slot count).
+    pair_stride: usize,
     nl: NeighbourList,
     geometry: Vec<WallGeometry>,
     /// Dummy-lattice walls' state (empty unless a wall is a dummy wall).
@@ -239,16 +245,17 @@ struct Rates {
     wall_force: Vec<Vector>,
 }
 
-/// Empty-or-chunked mutable view for optional outputs: an empty array yields empty chunks.
+/// Empty-or-chunked mutable view for optional outputs, `len` elements per chunk of rows: an
+/// empty array yields empty chunks.
 fn chunks<T: Send>(
     v: &mut [T],
-    per_row: usize,
+    len: usize,
     nchunks: usize,
 ) -> impl IndexedParallelIterator<Item = &mut [T]> {
-    if v.is_empty() || per_row == 0 {
+    if v.is_empty() || len == 0 {
         Either::Left((0..nchunks).into_par_iter().map(|_| <&mut [T]>::default()))
     } else {
-        Either::Right(v.par_chunks_mut(CHUNK * per_row))
+        Either::Right(v.par_chunks_mut(len))
     }
 }
 

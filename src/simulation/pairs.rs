@@ -46,8 +46,8 @@ fn for_each_ghost<G: FnMut(usize, usize, Vector, f64)>(
 /// The partner of particle i in a pair.
 #[derive(Copy, Clone, Debug)]
 pub(super) enum Partner {
-    /// Real particle j.
-    Real(usize),
+    /// Real particle j, the k-th slot of i's row: `Real(j, k)`.
+    Real(usize, usize),
     /// The mirror ghost of real particle j behind wall w: `Ghost(w, j)`.
     Ghost(usize, usize),
     /// Dummy d of wall w: `Dummy(w, d)`.
@@ -89,7 +89,7 @@ where
     /// `true` when a pair of row i can have a factor other than 1: a masking coupling with
     /// failure state, or a zero-thickness fissure near i.
     #[inline]
-    fn row_masks(&self, i: usize) -> bool {
+    pub(super) fn row_masks(&self, i: usize) -> bool {
         (C::MASKS && self.fracture_on())
             || (!self.cut_ids.is_empty() && self.cut_offsets[i] != self.cut_offsets[i + 1])
     }
@@ -98,7 +98,7 @@ where
     /// fissure, else the coupling's factor ([`Coupling::factor`]). Only called when
     /// [`Self::row_masks`] holds.
     #[inline]
-    fn pair_factor(&self, i: usize, j: usize) -> f64 {
+    pub(super) fn pair_factor(&self, i: usize, j: usize) -> f64 {
         if self.bond_cut(i, j) {
             0.0
         } else if C::MASKS && self.fracture_on() {
@@ -495,14 +495,30 @@ where
     ) {
         // Unswitched by hand: a row without masking runs a loop with no factor at all.
         if self.row_masks(i) {
-            self.pairs_of::<true, G>(i, vel, f);
+            self.pairs_of::<true, true, G>(i, vel, f);
         } else {
-            self.pairs_of::<false, G>(i, vel, f);
+            self.pairs_of::<false, true, G>(i, vel, f);
         }
     }
 
+    /// [`Self::for_each_pair`] without the neighbours: the mirror ghosts and the dummies only.
     #[inline(always)]
-    fn pairs_of<const MASKS: bool, G: FnMut(Partner, &PairAcc)>(
+    pub(super) fn for_each_boundary_pair<G: FnMut(Partner, &PairAcc)>(
+        &self,
+        i: usize,
+        vel: &[Vector],
+        f: G,
+    ) {
+        if self.row_masks(i) {
+            self.pairs_of::<true, false, G>(i, vel, f);
+        } else {
+            self.pairs_of::<false, false, G>(i, vel, f);
+        }
+    }
+
+    /// The pairs of row i: the neighbours (when `REAL`), then the mirror ghosts and dummies.
+    #[inline(always)]
+    fn pairs_of<const MASKS: bool, const REAL: bool, G: FnMut(Partner, &PairAcc)>(
         &self,
         i: usize,
         vel: &[Vector],
@@ -517,7 +533,7 @@ where
         let pairs = X::PAIR && self.effects.pair_active();
         let masked = X::MASKED_PAIRS && self.effects.masked_pairs_active();
         let row = self.nl.row(i);
-        for &j in row {
+        for (k, &j) in row.iter().enumerate().filter(|_| REAL) {
             let j = j as usize;
             let m = if MASKS { self.pair_factor(i, j) } else { 1.0 };
             if MASKS && m == 0.0 && !masked {
@@ -535,7 +551,7 @@ where
                 let ctx = self.pair_ctx(&a, (i, j), (x_ij, r), vel[i] - vel[j], g, w, m, false);
                 self.effects.pair(&ctx, &si, &self.scratch(j), &mut acc);
             }
-            f(Partner::Real(j), &acc);
+            f(Partner::Real(j, k), &acc);
         }
         if self.geometry.is_empty() {
             return;
@@ -619,13 +635,14 @@ where
 
     /// Row i of the momentum pass: dv_i/dt (pairs, then effect `finish`), the XSPH velocity and
     /// the largest |μ_ij| of the viscosity (for the next time step); writes the force on i from
-    /// each wall's ghosts.
+    /// each wall's ghosts, and (with the energy equation) each neighbour's `a_ij` into `slots`.
     #[inline]
     pub(super) fn row_momentum(
         &self,
         i: usize,
         t: f64,
         wall_force: &mut [Vector],
+        slots: &mut [Vector],
     ) -> (Vector, Vector, f64) {
         let mut a = Vector::ZERO;
         let mut xs = Vector::ZERO;
@@ -633,6 +650,11 @@ where
         let m_i = self.de.mass[i];
         self.for_each_pair(i, &self.st.velocity, |p, acc| {
             a += acc.accel;
+            if X::ENERGY
+                && let Partner::Real(_, k) = p
+            {
+                slots[k] = acc.accel;
+            }
             if X::XSPH {
                 xs += acc.xsph;
             }

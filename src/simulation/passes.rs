@@ -227,7 +227,7 @@ where
             c.par_chunks_mut(CHUNK),
             pm.par_chunks_mut(CHUNK),
             vol.par_chunks_mut(CHUNK),
-            chunks(&mut sc, 1, nch),
+            chunks(&mut sc, CHUNK, nch),
         )
             .into_par_iter()
             .with_min_len(min)
@@ -270,19 +270,41 @@ where
         let mut wf = std::mem::take(&mut self.ra.wall_force);
         let nw = self.walls.len();
         let nch = acc.len().div_ceil(CHUNK);
+        // With the energy equation the pair accelerations are kept for the energy pass.
+        let mut pa = std::mem::take(&mut self.pair_accel);
+        let stride = if X::ENERGY {
+            let off = &self.nl.offsets;
+            let n = acc.len();
+            let stride = (0..nch)
+                .map(|c| (off[((c + 1) * CHUNK).min(n)] - off[c * CHUNK]) as usize)
+                .max()
+                .unwrap_or(0);
+            if pa.len() < nch * stride {
+                // Head room, so that a slightly fuller list after a rebuild does not reallocate.
+                pa.reserve(nch * stride * 5 / 4 - pa.len());
+                pa.resize(nch * stride, Vector::ZERO);
+            }
+            stride
+        } else {
+            0
+        };
         let min = self.min_chunks();
         let this = &*self;
         (
             acc.par_chunks_mut(CHUNK),
-            chunks(&mut xs, 1, nch),
-            chunks(&mut mm, 1, nch),
-            chunks(&mut wf, nw, nch),
+            chunks(&mut xs, CHUNK, nch),
+            chunks(&mut mm, CHUNK, nch),
+            chunks(&mut wf, CHUNK * nw, nch),
+            chunks(&mut pa, stride, nch),
         )
             .into_par_iter()
             .with_min_len(min)
             .enumerate()
-            .for_each(|(ch, (acc, xs, mm, wf))| {
+            .for_each(|(ch, (acc, xs, mm, wf, pa))| {
+                let off = &this.nl.offsets;
+                let base = off[ch * CHUNK] as usize;
                 for r in 0..acc.len() {
+                    let i = ch * CHUNK + r;
                     let wrow = if nw > 0 {
                         let w = &mut wf[r * nw..(r + 1) * nw];
                         w.fill(Vector::ZERO);
@@ -290,7 +312,12 @@ where
                     } else {
                         &mut [][..]
                     };
-                    let (a, x, mu) = this.row_momentum(ch * CHUNK + r, t, wrow);
+                    let slots = if X::ENERGY {
+                        &mut pa[off[i] as usize - base..off[i + 1] as usize - base]
+                    } else {
+                        &mut [][..]
+                    };
+                    let (a, x, mu) = this.row_momentum(i, t, wrow, slots);
                     acc[r] = a;
                     if X::XSPH {
                         xs[r] = x;
@@ -304,19 +331,25 @@ where
         self.ra.xsph = xs;
         self.de.mu_max = mm;
         self.ra.wall_force = wf;
+        self.pair_accel = pa;
+        self.pair_stride = stride;
     }
 
     /// Energy pass (only with [`EnergyEquation`](crate::effects::EnergyEquation); PHYSICS.md
     /// A.6): `e_i += k · (−½ Σ_j v̄_ij · a_ij)` with the same pair accelerations as the kick
     /// `v^{n+1/2} = v^{n−1/2} + k a^n` and `v̄ = (v^{n−1/2} + v^{n+1/2})/2`. Then
     /// `Σ m (½|v^{n+1/2}|² + e)` changes only by round-off: the discrete kinetic-energy change
-    /// `k Σ_i m_i v̄_i·a_i` is exactly balanced pair by pair.
+    /// `k Σ_i m_i v̄_i·a_i` is exactly balanced pair by pair. The neighbours' `a_ij` are those the
+    /// momentum pass kept; the mirror ghosts' and dummies' are evaluated again (they are the
+    /// same numbers: the same state and velocities).
     #[inline(never)]
     pub(super) fn pass_energy(&mut self, kick: f64) {
         let mut e = std::mem::take(&mut self.st.energy);
         let min = self.min_elems();
         let this = &*self;
         let (v_old, v_new) = (&this.v_old, &this.st.velocity);
+        let (off, pa, stride) = (&this.nl.offsets, &this.pair_accel, this.pair_stride);
+        let masked = X::MASKED_PAIRS && this.effects.masked_pairs_active();
         e.par_iter_mut()
             .with_min_len(min)
             .enumerate()
@@ -324,9 +357,22 @@ where
                 let vbar = |j: usize| 0.5 * (v_old[j] + v_new[j]);
                 let vi = vbar(i);
                 let mut de = 0.0;
-                this.for_each_pair(i, v_old, |p, acc| {
+                // The slots of row i in the momentum pass's chunk layout.
+                let c = i / CHUNK;
+                let first = c * stride + (off[i] - off[c * CHUNK]) as usize;
+                let row = this.nl.row(i);
+                let masks = this.row_masks(i);
+                for (&j, a) in row.iter().zip(&pa[first..first + row.len()]) {
+                    let j = j as usize;
+                    // The pairs the momentum pass skipped (`pairs_of`).
+                    if masks && !masked && this.pair_factor(i, j) == 0.0 {
+                        continue;
+                    }
+                    de -= 0.5 * (vi - vbar(j)).dot(*a);
+                }
+                this.for_each_boundary_pair(i, v_old, |p, acc| {
                     let vj = match p {
-                        Partner::Real(j) => vbar(j),
+                        Partner::Real(j, _) => vbar(j),
                         Partner::Ghost(w, j) => {
                             let g = &this.geometry[w];
                             0.5 * (g.ghost_velocity(v_old[j]) + g.ghost_velocity(v_new[j]))

@@ -25,6 +25,7 @@ mod heterogeneity;
 mod kernels;
 mod neighbours;
 mod packing;
+mod peers;
 mod rock_tests;
 mod scenes;
 mod specimens;
