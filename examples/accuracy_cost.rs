@@ -61,7 +61,7 @@ fn main() {
     let mut doc = String::new();
     let _ = writeln!(
         doc,
-        "# What accuracy costs\n\nMeasured by `cargo run --release --example accuracy_cost -- --write-docs` on this 2-core machine (2 threads, {}; 2026-12-16). Each problem runs at four resolutions with the library defaults (cubic spline, h = 1.2 Δx, no gradient correction, Courant 0.3, the specimens' platen speed, stress degradation), then with one knob changed at the middle resolution. Error = |value/reference − 1|; seconds = wall time of the whole run. Compare times as ratios within one run (this machine varies by ±15 %).\n",
+        "# What accuracy costs\n\nMeasured by `cargo run --release --example accuracy_cost -- --write-docs` on this 2-core machine (2 threads, {}; 2026-12-18). Each problem runs at four resolutions with the library defaults (cubic spline, h = 1.2 Δx, no gradient correction, Courant 0.3, the specimens' platen speed, stress degradation), then with one knob changed at the middle resolution. Error = |value/reference − 1|; seconds = wall time of the whole run. Compare times as ratios within one run (this machine varies by ±15 %).\n",
         if quick { "quick sweep" } else { "full sweep" }
     );
     for p in Problem::ALL {

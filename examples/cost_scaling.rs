@@ -22,29 +22,91 @@ const STATIC_DOCS: &str = "
 The neighbour list costs little: with the Verlet skin (0.1 h) it is rebuilt rarely in these
 quasi-static runs (before the skin, its count and fill passes were ≈ 25 % of a step).
 
-## Linear cost, measured without the noise
+## Work per particle-step, measured without the noise
 
-Wall time on this 2-core VM varies by ±15 % between runs, so the scaling is also measured in
-instructions (valgrind `callgrind`, 1 thread, the same specimen; instructions of a 30-step run
-minus a 10-step run, so set-up cancels; 2026-12-13):
+Wall time on this 2-core VM varies by ±15 % between runs, so the work is also measured in
+instructions (valgrind `callgrind`, 1 thread, `cost_scaling -- --particles <n> --steps <k>`;
+instructions of a 30-step run minus a 10-step run, so set-up cancels; 2026-12-18, both
+binaries built and counted in the same session):
 
-| particles | instructions per particle-step |
-|---|---|
-| 4 966 | 6 859 |
-| 39 106 | 6 791 |
+| particles | 83ddc6d (before issue 18) | now | change |
+|---|---|---|---|
+| 4 966 | 5 412 | 4 583 | −15.3 % |
+| 39 106 | 5 277 | 4 451 | −15.7 % |
 
-The work per particle-step differs by 1.0 % between the smallest and the largest size: the step
-is O(N). What remains of the per-size spread in wall time is parallel overhead at small sizes.
-Until 2026-12-13 the element-wise passes (drift, failure, health check) ran serially below
-4 096 particles per job, so at 4 966 particles ≈ 18 % of the step ran on one thread and the
-2-thread speed-up there was 1.33× (cost spread 47 % in `cargo bench -p iksph-benches --bench scaling`); with a
-1 024-particle floor and drift fused into one pass, the 4 966-particle specimen runs at
-3.0–3.4 × 10⁶ particle-steps/s instead of 2.7 × 10⁶.
+The work per particle-step differs by 3 % between the smallest and the largest size: the step
+is O(N). (On 2026-12-13 these were 6 859 and 6 791; the passes changed in between.)
+
+What changed for issue 18, each step measured at 4 966 particles:
+
+| change | instructions per particle-step | results |
+|---|---|---|
+| before (83ddc6d) | 5 412 | – |
+| no kernel pass: ∇W (and W) computed inside each pair pass instead of stored per slot | 5 513 (+1.9 %) | bit for bit the same |
+| every per-particle array of a pair loop cut to the particle count (one bounds check per neighbour instead of one per array); the moment matrix summed only with the gradient correction on | 4 669 | bit for bit the same |
+| V_j = m_j/ρ_j once per particle (not per pair); a plain comparison for the largest μ_ij | 4 504 | bit for bit the same |
+| q = r·(1/h) in the kernels (1/h is hoisted: no division per pair) | 4 583 | last bits differ (the whole test suite passes) |
+
+Recomputing ∇W costs 1.9 % more instructions than loading it, but the stored gradients were
+16 bytes per slot (≈ 320 bytes per particle, read twice a step). Without them peak memory falls
+from 30.3 to 18.6 MiB at 39 106 particles (`farm-bench`, whole process), and the second thread
+gains more (the LAMMPS plate below: 1.53× before, 1.9–2.2× now). Replacing the division r/h,
+whose latency the loop waits on, by a multiplication gives 7 % in wall time (`farm-bench`
+A/B, 39 106 particles, 2 threads: 0.930) though it saves no instruction.
+
+**The issue's target of ≤ 2 000 instructions per particle-step is missed** (4 451). From the
+disassembly of the two pair loops (callgrind per instruction): the momentum loop executes ≈ 75
+instructions for every neighbour and 34 more for the approaching ones (the viscosity), ≈ 95 in
+all; the gradient loop ≈ 62. At ≈ 20 neighbours that is ≈ 3 100 of the 4 451; the particle-wise
+passes (failure ≈ 290, drift ≈ 220, particle pass, health check, neighbour-list check) the rest.
+The loops are already tight scalar code (SSE2, no spills in the gradient loop); 2 000 needs
+fewer than 100 instructions per neighbour across both passes, i.e. each unique pair evaluated
+once (a half list with a deterministic accumulation) and wider SIMD (AVX2 is not in the
+baseline x86-64 target). Neither is built.
+
+## The peers: LAMMPS and PySPH
+
+`cargo run --release --example peers` times iksph on the two cases of `iksph::peers`, on 1 and
+2 threads (`cargo bench -p iksph-benches --bench peers` is the criterion version). Measured
+2026-12-18 on this machine, two runs each (the range), with the commit before issue 18 (83ddc6d,
+the same cases built with its API) beside it:
+
+| case | particles | 83ddc6d, 1 / 2 threads | now, 1 thread | now, 2 threads | peer (issue 18, 2026-12-16) |
+|---|---|---|---|---|---|
+| LAMMPS plate (`peers::lammps_plate(200)`) | 40 000 | 2.11 / 3.24 × 10⁶ | 2.09–2.51 × 10⁶ | 4.60–4.79 × 10⁶ | LAMMPS `smd/ulsph`: 1.61–1.66 × 10⁶ on 1 process, 2.71–3.01 × 10⁶ on 2 MPI ranks |
+| PySPH rings (`peers::pysph_rings(0.5e-3)`) | 17 608 | 0.70 / 0.96 × 10⁶ | 0.93–1.02 × 10⁶ | 1.66–2.09 × 10⁶ | PySPH 1.0b2: 2.43 × 10⁵ on one core, two force evaluations per step |
+
+In particle-steps per second (iksph evaluates the forces once per step). Per core and per force
+evaluation iksph is now 1.3–1.5× LAMMPS on one core and 1.6–1.7× on two, and 1.9–2.1× PySPH
+(4.86 × 10⁵ force evaluations per particle per second) on one core. **Missed**: the issue's
+targets of 3× LAMMPS (5 × 10⁶ on 1 thread) and 5× PySPH (2.5 × 10⁶ on 1 thread). The second
+thread's gain (≥ 1.8× asked) is met on the plate (1.9–2.2×) and on the rings in one run of two
+(1.77×, 2.05×). The peers' numbers come from issue 18 (another session of this kind of machine);
+rerun them beside iksph before quoting a ratio.
+
+The rings gained most (−41 % instructions, callgrind at Δx 1 mm: 15 090 → 8 920 per
+particle-step) because the energy pass now reuses the momentum pass's pair accelerations
+instead of evaluating every pair a second time (bitwise the same). The plate: 4 684 → 3 993
+(callgrind, 60 × 60).
+
+The peers' command lines:
+
+- LAMMPS (22 Jul 2025, built with the MACHDYN package): `lmp -in lammps-ulsph-plate.in` on one
+  process and `mpirun -np 2 lmp -in lammps-ulsph-plate.in` on two (the input is
+  `../shared/peers/lammps-ulsph-plate.in`: 200 × 200 particles, Δx 0.5 mm, h = 1.2 Δx, skin
+  0.1 h, Q1 = 0.3, linear EOS and strength, 20 warm-up and 500 timed steps; its particle-steps
+  per second are 40 000 × 500 over the loop time of the second `run`).
+- PySPH (1.0b2): `pysph run solid_mech.rings` with Δx 0.5 mm (17 608 particles), cubic spline,
+  h = 1.5 Δx, α = β = 1, XSPH 0.5, artificial stress 0.3 / n = 4, energy equation.
+
+iksph's side differs from LAMMPS's in one setting: the time step is Courant 0.3 by iksph's
+measure (LAMMPS's fixed 0.3 h/c0 uses the bulk sound speed and would be Courant 0.61 here, above
+iksph's limit); a step costs the same whatever its length.
 
 ## Particle order
 
 `Specimen::sort_spatially` puts particles in Morton (Z-order) of their lattice cells, and the
-specimen builders do so. `cargo bench -p iksph-benches --bench scaling -- order` at 39 106 particles (2 threads):
+specimen builders do so. `cargo bench -p iksph-benches --bench scaling -- order` at 39 106 particles (2 threads, 2026-12-13):
 lattice (row) order 3.50, Morton order 3.49, randomly shuffled 1.97 × 10⁶ particle-steps/s.
 A lattice fill is already local enough (a row of 140–280 particles and its neighbours fit in
 L2), but a specimen assembled in arbitrary order (merged bodies, imported positions) steps 1.8×
@@ -59,19 +121,21 @@ few Δx at most, so the initial order stays local.
 - Bitwise identical results on 1 and 2 threads: `tests/it/fracture.rs` compares every byte of the
   state (`Simulation::state_digest` and each field) after 200 steps of a fracturing impact;
   `tests/it/determinism.rs` does the same for an elastic block with every effect on.
+- The peers' cases are what their docs say (`tests/it/peers.rs`): the plate's momentum is
+  conserved to round-off and it compresses; the rings' energy to 10⁻¹⁰.
 
 ## Benches
 
 - `cargo bench -p iksph-benches --bench scaling` (≈ 3 min): `kernel/cubic_spline_grad`, `neighbour_build/<N>`,
   `step/<N>` at the five sizes, `pass/<pass>/<N>` (one pass inside real steps, at the smallest
   and largest size) and `order/<input|morton|shuffled>`; throughput is in particles, so
-  `step/*` reads as particle-steps per second. One run (2 threads, 2026-12-13, before the
-  element-wise floor was lowered): kernel 224 × 10⁶ gradients/s; neighbour build 3.8–4.4 × 10⁶
-  particles/s at every size; step 2.36 / 3.09 / 3.31 / 3.14 / 3.47 × 10⁶ particle-steps/s at
-  4 966 / 9 750 / 19 932 / 28 718 / 39 106 particles (1 thread: 1.77 / 1.81 / 1.91 / 1.84 /
-  1.88, a 7.7 % spread).
+  `step/*` reads as particle-steps per second.
+- `cargo bench -p iksph-benches --bench peers` (≈ 1 min): one step of the LAMMPS plate and of
+  the PySPH rings on 1 and 2 threads.
 - `cargo bench -p iksph-benches --bench effects`: one step of a 100 × 100 block with each effect.
-- `cargo run --release --example cost_scaling -- --write-docs` regenerates this page.
+- `cargo run --release --example cost_scaling -- --write-docs` regenerates this page;
+  `cost_scaling -- --particles <n> --steps <k>` runs one size (the lattice nearest n particles)
+  and prints its rate and pass shares, for callgrind.
 ";
 
 fn run(nx: usize, steps: u64, threads: usize) -> (usize, f64, PassTimes) {
@@ -250,7 +314,7 @@ fn main() {
         let mut md = String::new();
         md.push_str("# Performance\n\n");
         md.push_str(&format!(
-            "Measured by `cargo run --release --example cost_scaling -- --write-docs` on this 2-core machine ({threads} threads, {steps} steps per size; 2026-12-13). The specimen is the paper's 50 × 100 mm single-flaw plate with the full fracture physics on (Mohr–Coulomb, stress degradation, crack contact, viscosity, mirror-wall platens); the paper (Sec. 5.5) reports more than 5 h for 1000 steps at ≈ 40 000 particles on an i5-6500.\n\n"
+            "Measured by `cargo run --release --example cost_scaling -- --write-docs` on this 2-core machine ({threads} threads, {steps} steps per size; 2026-12-18). The specimen is the paper's 50 × 100 mm single-flaw plate with the full fracture physics on (Mohr–Coulomb, stress degradation, crack contact, viscosity, mirror-wall platens); the paper (Sec. 5.5) reports more than 5 h for 1000 steps at ≈ 40 000 particles on an i5-6500.\n\n"
         ));
         md.push_str("| lattice | particles | seconds | particle-steps/s | µs per particle-step | × faster than the paper |\n|---|---|---|---|---|---|\n");
         for r in &rows {

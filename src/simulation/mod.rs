@@ -3,7 +3,7 @@
 //! Pass order of one step (leapfrog of PHYSICS.md A.14; see `docs/architecture.md`):
 //!
 //! 1. time step (fixed, or Courant-limited from the signal speeds);
-//! 2. neighbour list at x^n, kernel gradients per slot (and W per slot when an effect needs it);
+//! 2. neighbour list at x^n (the kernel gradients are computed inside each pair pass);
 //!    dummy walls: the dummies located, their densities and velocities interpolated;
 //!    with the corrected momentum ([`Builder::corrected_momentum`]): the Bonet–Lok matrices B_i;
 //!    with the hourglass control ([`Builder::hourglass_control`]): the deformation gradients F_i;
@@ -14,7 +14,8 @@
 //!    its faces' particles ([`Builder::confinement`]); the support of openings not yet excavated
 //!    on the rock around them ([`Builder::excavation`]);
 //! 5. kick `v^{n+1/2} = v^{n−1/2} + ½(dt_{n−1} + dt_n) a^n`; velocity constraints;
-//! 6. **energy pass** (only with the energy equation);
+//! 6. **energy pass** (only with the energy equation; the neighbours' pair accelerations are
+//!    those the momentum pass kept);
 //! 7. **gradient pass** with v^{n+1/2} (the dummies' velocities from it): kernel correction B_i (optional), velocity gradient L_i,
 //!    continuity dρ_i/dt;
 //! 8. drift: ρ to t_{n+1}, S by the objective Jaumann update; `x^{n+1} = x^n + dt (v^{n+1/2} + XSPH)`; walls move;
