@@ -47,6 +47,14 @@ What changed for issue 18, each step measured at 4 966 particles:
 | V_j = m_j/ρ_j once per particle (not per pair); a plain comparison for the largest μ_ij | 4 504 | bit for bit the same |
 | q = r·(1/h) in the kernels (1/h is hoisted: no division per pair) | 4 583 | last bits differ (the whole test suite passes) |
 
+The last change alters the last bits of every result, so state digests differ from 3d52c61 on.
+Specimen (1) at its default 0.625 mm, rerun after it (`cargo run --release --example
+single_flaw`), reads the same as docs/specimens.md's crack-band table to the digits shown:
+- peak 6.240 MPa;
+- 208 / 0 failures at the peak;
+- first failure at 0.863 of the peak;
+- a 32.1 mm wing, far direction −22.85°.
+
 Recomputing ∇W costs 1.9 % more instructions than loading it, but the stored gradients were
 16 bytes per slot (≈ 320 bytes per particle, read twice a step). Without them peak memory falls
 from 30.3 to 18.6 MiB at 39 106 particles (`farm-bench`, whole process), and the second thread

@@ -493,12 +493,7 @@ where
         vel: &[Vector],
         f: G,
     ) {
-        // Unswitched by hand: a row without masking runs a loop with no factor at all.
-        if self.row_masks(i) {
-            self.pairs_of::<true, true, G>(i, vel, f);
-        } else {
-            self.pairs_of::<false, true, G>(i, vel, f);
-        }
+        self.pairs_unswitched::<true, G>(i, vel, f);
     }
 
     /// [`Self::for_each_pair`] without the neighbours: the mirror ghosts and the dummies only.
@@ -509,10 +504,21 @@ where
         vel: &[Vector],
         f: G,
     ) {
+        self.pairs_unswitched::<false, G>(i, vel, f);
+    }
+
+    /// Unswitched by hand: a row without masking runs a loop with no factor at all.
+    #[inline(always)]
+    fn pairs_unswitched<const REAL: bool, G: FnMut(Partner, &PairAcc)>(
+        &self,
+        i: usize,
+        vel: &[Vector],
+        f: G,
+    ) {
         if self.row_masks(i) {
-            self.pairs_of::<true, false, G>(i, vel, f);
+            self.pairs_of::<true, REAL, G>(i, vel, f);
         } else {
-            self.pairs_of::<false, false, G>(i, vel, f);
+            self.pairs_of::<false, REAL, G>(i, vel, f);
         }
     }
 
