@@ -35,7 +35,9 @@ binaries built and counted in the same session):
 | 39 106 | 5 277 | 4 451 | −15.7 % |
 
 The work per particle-step differs by 3 % between the smallest and the largest size: the step
-is O(N). (On 2026-12-13 these were 6 859 and 6 791; the passes changed in between.)
+is O(N). What remains of the per-size spread in wall time (the small sizes are the slower) is
+parallel overhead at small sizes. (On 2026-12-13 these were 6 859 and 6 791; the passes changed
+in between.)
 
 What changed for issue 18, each step measured at 4 966 particles:
 
