@@ -57,6 +57,11 @@ single_flaw`), reads the same as docs/specimens.md's crack-band table to the dig
 - first failure at 0.863 of the peak;
 - a 32.1 mm wing, far direction −22.85°.
 
+The square lattice at 1.25 mm peaks at 5.854 MPa (docs/fracture.md, issue 16: 5.85). The
+hexagonal packing at 0.625 mm (scene `packing = \"hexagonal\"`) peaks at 6.384 MPa with 124 / 18
+failures at the peak, its first tip failure at 0.85 of the peak and far directions −25.5°; the
+table has 6.38 MPa, 124 / 18, 0.85 and −25.5°.
+
 Recomputing ∇W costs 1.9 % more instructions than loading it, but the stored gradients were
 16 bytes per slot (≈ 320 bytes per particle, read twice a step). Without them peak memory falls
 from 30.3 to 18.6 MiB at 39 106 particles (`farm-bench`, whole process), and the second thread

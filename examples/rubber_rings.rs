@@ -61,16 +61,12 @@ fn run<X: Effect>(
     out: &Path,
     effects: X,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    // Material and geometry.
-    let rubber = Elastic::new(1.0, 1e7, 0.3975)?;
-    let v = 237.9;
-    let left = Specimen::ring(Vector::new(-0.041, 0.0), 0.03, 0.04, dx)?
-        .with_velocity(|_| Vector::new(v, 0.0));
-    let right = Specimen::ring(Vector::new(0.041, 0.0), 0.03, 0.04, dx)?
-        .with_velocity(|_| Vector::new(-v, 0.0));
-    let half = left.len();
+    // Material and geometry (the left ring is the first half of the particles).
+    let rubber = iksph::peers::ring_rubber();
+    let rings = iksph::peers::colliding_rings(dx)?;
+    let half = rings.len() / 2;
     // Model, integration.
-    let mut sim = Simulation::builder(left.merge(right)?)
+    let mut sim = Simulation::builder(rings)
         .material(Material::elastic(rubber))
         .smoothing_ratio(1.5)
         .clumping_limit(0.4)

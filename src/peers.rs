@@ -84,15 +84,9 @@ pub fn lammps_plate(n: usize) -> Result<PlateSim> {
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `dx` (not finite and positive).
 pub fn pysph_rings(dx: f64) -> Result<RingsSim> {
-    let dx = positive("dx", dx)?;
-    let rubber = Elastic::new(1.0, 1.0e7, 0.3975)?;
-    let v = 237.9;
-    let left = Specimen::ring(Vector::new(-0.041, 0.0), 0.03, 0.04, dx)?
-        .with_velocity(|_| Vector::new(v, 0.0));
-    let right = Specimen::ring(Vector::new(0.041, 0.0), 0.03, 0.04, dx)?
-        .with_velocity(|_| Vector::new(-v, 0.0));
+    let rubber = ring_rubber();
     let material = Material::elastic(rubber).with_eos(Linear::from_elastic(&rubber));
-    Simulation::builder(left.merge(right)?)
+    Simulation::builder(colliding_rings(dx)?)
         .material(material)
         .smoothing_ratio(1.5)
         .time_step(TimeStep::Courant(0.3))
@@ -104,4 +98,26 @@ pub fn pysph_rings(dx: f64) -> Result<RingsSim> {
             EnergyEquation,
         ))
         .build()
+}
+
+/// The rings' rubber of Gray, Monaghan & Swift (2001), in model units: ρ0 = 1, E = 10⁷,
+/// ν = 0.3975.
+pub fn ring_rubber() -> Elastic {
+    Elastic::new(1.0, 1.0e7, 0.3975).expect("valid constants")
+}
+
+/// The two rings of Gray, Monaghan & Swift (2001) on a square lattice of spacing `dx` \[m\]:
+/// inner radius 30 mm, outer 40 mm, centres at x = ∓41 mm, moving at ±237.9 m/s towards each
+/// other (0.059 c0). The left ring's particles come first (the first half).
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming `dx` (not finite and positive).
+pub fn colliding_rings(dx: f64) -> Result<Specimen> {
+    let dx = positive("dx", dx)?;
+    let v = 237.9;
+    let left = Specimen::ring(Vector::new(-0.041, 0.0), 0.03, 0.04, dx)?
+        .with_velocity(|_| Vector::new(v, 0.0));
+    let right = Specimen::ring(Vector::new(0.041, 0.0), 0.03, 0.04, dx)?
+        .with_velocity(|_| Vector::new(-v, 0.0));
+    left.merge(right)
 }

@@ -8,9 +8,8 @@ use proptest::prelude::*;
 
 // ---------------------------------------------------------------- colliding rubber rings (C4)
 
-const RING_V: f64 = 237.9; // 0.059 c0
 fn rubber() -> Elastic {
-    Elastic::new(1.0, 1e7, 0.3975).unwrap()
+    iksph::peers::ring_rubber()
 }
 
 /// Two rings (inner 0.03 m, outer 0.04 m, centres 0.082 m apart) at ±237.9 m/s, Δx = 1 mm
@@ -21,14 +20,7 @@ fn rings(
     Specimen,
     impl Fn(Specimen) -> Result<Box<dyn SimulationView>, Error>,
 ) {
-    let dx = 1e-3;
-    let a = Specimen::ring(Vector::new(-0.041, 0.0), 0.03, 0.04, dx)
-        .unwrap()
-        .with_velocity(|_| Vector::new(RING_V, 0.0));
-    let b = Specimen::ring(Vector::new(0.041, 0.0), 0.03, 0.04, dx)
-        .unwrap()
-        .with_velocity(|_| Vector::new(-RING_V, 0.0));
-    let s = a.merge(b).unwrap();
+    let s = iksph::peers::colliding_rings(1e-3).unwrap();
     let build = move |s: Specimen| -> Result<Box<dyn SimulationView>, Error> {
         let base = Simulation::builder(s)
             .material(Material::elastic(rubber()))
