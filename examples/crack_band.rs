@@ -2,7 +2,7 @@
 //! spacings and two band widths, against the fracture energy G_f — what the dissipated energy
 //! per unit crack depends on, and what each resolution costs.
 //!
-//! Run: `cargo run --release --example crack_band [-- --fracture-energy 5]`
+//! Run: `cargo run --release --example crack_band [-- --fracture-energy 5 --shielding]`
 use clap::Parser;
 use iksph::accuracy::NotchedBar;
 use iksph::damage::CrackBand;
@@ -13,6 +13,9 @@ struct Flags {
     /// G_f [J/m²].
     #[arg(long, default_value_t = 5.0)]
     fracture_energy: f64,
+    /// With the three-point crack shielding (`Builder::crack_shielding`).
+    #[arg(long)]
+    shielding: bool,
 }
 
 fn main() -> iksph::Result<()> {
@@ -28,6 +31,7 @@ fn main() -> iksph::Result<()> {
             let o = NotchedBar {
                 dx,
                 band: Some(band),
+                shielding: f.shielding,
             }
             .run()?;
             println!(

@@ -84,6 +84,7 @@ pub mod physics;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod scene;
+pub mod shielding;
 pub mod simulation;
 pub mod specimen;
 pub mod tunnel;

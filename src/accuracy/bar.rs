@@ -21,7 +21,7 @@ use std::time::Instant;
 /// use iksph::accuracy::NotchedBar;
 /// use iksph::damage::CrackBand;
 /// let band = CrackBand::new(5.0, 17e9, 2.0).unwrap();
-/// let o = NotchedBar { dx: 1e-3, band: Some(band) }.run().unwrap();
+/// let o = NotchedBar { dx: 1e-3, band: Some(band), shielding: false }.run().unwrap();
 /// println!("{:.2} J/m² per unit ligament", o.energy_per_ligament);
 /// ```
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -30,6 +30,8 @@ pub struct NotchedBar {
     pub dx: f64,
     /// The crack band (`None`: instantaneous failure).
     pub band: Option<CrackBand>,
+    /// Three-point crack shielding (`Builder::crack_shielding`).
+    pub shielding: bool,
 }
 
 /// What the pulled bar did.
@@ -86,6 +88,7 @@ impl NotchedBar {
                 Material::elastic(crate::paper::paper_rock())
                     .with_failure(crate::paper::paper_strength()),
             )
+            .crack_shielding(self.shielding)
             .effects((pull, ArtificialViscosity::new(0.3, 0.3)?));
         let b = match self.band {
             Some(band) => b.crack_band(band),

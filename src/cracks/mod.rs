@@ -27,8 +27,10 @@
 //!   the flaw's outward direction at the tip and the direction from the tip to the centroid of the
 //!   crack's particles within a quarter flaw length of the tip (0° continues the flaw, 70.5° is the
 //!   maximum-tangential-stress kink of a closed flaw); its **far direction** the principal axis of
-//!   the crack's particles beyond half a flaw length from the tip, from the load axis; its length
-//!   the geodesic distance from the tip to the farthest particle of its crack.
+//!   the crack's particles beyond half a flaw length from the tip, from the load axis, at the end
+//!   and, for the wing as grown, at the peak (the particles failed by the peak that connect to
+//!   the tip's zone); its length the geodesic distance from the tip to the farthest particle of
+//!   its crack (at the end, at the peak and when the load first reached 90 % of the peak).
 //! - Two flaws (or a flaw and a face) **coalesce** at the first sample at which one crack touches
 //!   both; the bridge is the geodesic path through that crack between the two, tensile (≥ 70 % of
 //!   its particles failed in tension), shear (≤ 30 %) or mixed.
@@ -226,8 +228,14 @@ pub struct Tip {
     pub initiation_ratio: Option<f64>,
     /// Angle from the flaw's outward direction to the crack's first quarter flaw length \[°\].
     pub initiation_angle_deg: Option<f64>,
-    /// Principal axis of the crack beyond half a flaw length, from the load axis \[°\].
+    /// Principal axis of the crack beyond half a flaw length, from the load axis \[°\], at the
+    /// end of the run (after the peak, with whatever the collapse added to the crack).
     pub far_direction_deg: Option<f64>,
+    /// The same axis of the wing as grown by the peak: the particles failed by the peak that are
+    /// connected to the tip's zone, beyond half a flaw length from the tip \[°\].
+    pub far_direction_at_peak_deg: Option<f64>,
+    /// Length from the tip when the load first reached 90 % of the peak, on the way up \[m\].
+    pub length_at_90_percent_peak_m: Option<f64>,
     /// Length from the tip at the peak \[m\].
     pub length_at_peak_m: Option<f64>,
     /// Length from the tip at the end \[m\].
@@ -563,6 +571,8 @@ fn tips(
                 initiation_ratio: None,
                 initiation_angle_deg: None,
                 far_direction_deg: None,
+                far_direction_at_peak_deg: None,
+                length_at_90_percent_peak_m: None,
                 length_at_peak_m: None,
                 length_at_end_m: None,
                 width_at_peak_dx: None,
@@ -599,18 +609,23 @@ fn tips(
                         t.initiation_angle_deg =
                             Some(out_dir.dot(d).clamp(-1.0, 1.0).acos().to_degrees());
                     }
-                    let far: Vec<Vector> = members
-                        .iter()
-                        .map(|&q| f.points[q])
-                        .filter(|p| (*p - tip).length() > 0.5 * a)
-                        .collect();
-                    if far.len() >= 3 {
-                        t.far_direction_deg =
-                            Some(axis_from_vertical(principal_direction(far.iter().copied())));
-                    }
+                    t.far_direction_deg = far_axis(
+                        members
+                            .iter()
+                            .map(|&q| f.points[q])
+                            .filter(|p| (*p - tip).length() > 0.5 * a),
+                    );
                     t.length_at_end_m = tip_length(f, &zone, tip, f64::INFINITY);
                     t.length_at_peak_m = tip_length(f, &zone, tip, peak.time);
+                    t.length_at_90_percent_peak_m = rising_to(samples, peak, 0.9)
+                        .and_then(|s| tip_length(f, &zone, tip, s.time));
                     let at_peak: Vec<usize> = reach(f, &zone, peak.time);
+                    t.far_direction_at_peak_deg = far_axis(
+                        at_peak
+                            .iter()
+                            .map(|&q| f.points[q])
+                            .filter(|p| (*p - tip).length() > 0.5 * a),
+                    );
                     if at_peak.len() >= 2 {
                         let s = shape(&f.points, f.path_graph(), &at_peak, map.dx);
                         t.width_at_peak_dx = Some(s.width / map.dx);
@@ -621,6 +636,21 @@ fn tips(
         }
     }
     out
+}
+
+/// The principal axis of at least three points from the load axis \[°\].
+fn far_axis(points: impl Iterator<Item = Vector>) -> Option<f64> {
+    let far: Vec<Vector> = points.collect();
+    (far.len() >= 3).then(|| axis_from_vertical(principal_direction(far.iter().copied())))
+}
+
+/// The first sample up to the peak whose curve has reached `fraction` of the peak's.
+fn rising_to(samples: &[Sample], peak: Sample, fraction: f64) -> Option<Sample> {
+    samples
+        .iter()
+        .take_while(|s| s.time <= peak.time)
+        .find(|s| peak.stress > 0.0 && s.stress >= fraction * peak.stress)
+        .copied()
 }
 
 /// The failed particles (time ≤ by) reachable from the zone's (indices into the failed set).

@@ -210,6 +210,11 @@ pub struct FailureSpec {
     /// off).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub nonlocal: bool,
+    /// Three-point crack shielding: a failed particle between two particles cuts the tension
+    /// and shear of their pair (`Builder::crack_shielding`, [`crate::shielding`]; default off;
+    /// needs a criterion).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub shielding: bool,
     /// Fracture energy G_f \[J/m²\]: tensile failure softens over a crack band
     /// (`Builder::crack_band`, [`crate::damage`]); absent: tensile failure is instantaneous.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -98,6 +98,8 @@ pub struct Built {
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
     pub nonlocal_failure: bool,
+    /// Three-point crack shielding.
+    pub crack_shielding: bool,
     /// Tensile failure softens over this crack band.
     pub crack_band: Option<CrackBand>,
     /// Seeded Weibull strengths per particle.
@@ -181,6 +183,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         regions,
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
+        crack_shielding: scene.failure.shielding,
         crack_band,
         weibull,
         confinement,
@@ -259,6 +262,13 @@ fn strength_of(f: &super::spec::FailureSpec) -> Check<Option<MohrCoulomb>> {
                     &v,
                     "without a failure criterion (criterion = \"none\")",
                 )?;
+            }
+            if f.shielding {
+                return bad(
+                    "failure.shielding",
+                    "needs a failure criterion (criterion = \"none\" has nothing to shield)"
+                        .to_string(),
+                );
             }
             Ok(None)
         }

@@ -38,6 +38,7 @@ struct Options {
     correction: bool,
     corrected_momentum: bool,
     nonlocal_failure: bool,
+    crack_shielding: bool,
     crack_band: Option<CrackBand>,
     weibull: Option<crate::heterogeneity::Weibull>,
     domain: Option<(Vector, Vector)>,
@@ -69,6 +70,7 @@ impl Simulation {
                 correction: false,
                 corrected_momentum: false,
                 nonlocal_failure: false,
+                crack_shielding: false,
                 crack_band: None,
                 weibull: None,
                 domain: None,
@@ -229,6 +231,16 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// the pairs per step when something can fail. Off by default.
     pub fn nonlocal_failure(mut self, on: bool) -> Self {
         self.options.nonlocal_failure = on;
+        self
+    }
+    /// Three-point crack shielding (issue 16, [`crate::shielding`]): a failed particle between
+    /// the two particles of a pair cuts the tension and shear of that pair (its compression
+    /// stays), and the pair's share of the velocity gradient and continuity, so tension no
+    /// longer jumps over a crack one particle wide. Acts only where something can fail or has
+    /// failed; costs a per-slot factor (4 B per neighbour), a pass per step and the masked pair
+    /// loops in the rows near failed particles. Off by default (measured in docs/fracture.md).
+    pub fn crack_shielding(mut self, on: bool) -> Self {
+        self.options.crack_shielding = on;
         self
     }
     /// Crack band (issue 16, [`crate::damage`]): a particle the criterion reports in tension
@@ -408,7 +420,9 @@ where
             n0: Vec::new(),
             confinement,
             supports,
+            shield: Default::default(),
         };
+        sim.shield.on = o.crack_shielding && sim.fracture_on();
         if let (true, Some(w)) = (F::ACTIVE, o.weibull) {
             sim.fr.strength = if sp.area.is_empty() {
                 w.scales(&vec![dx * dx; sim.st.position.len()])

@@ -7,6 +7,7 @@
 //!    dummy walls: the dummies located, their densities and velocities interpolated;
 //!    with the corrected momentum ([`Builder::corrected_momentum`]): the Bonet–Lok matrices B_i;
 //!    with the hourglass control ([`Builder::hourglass_control`]): the deformation gradients F_i;
+//!    with the crack shielding ([`Builder::crack_shielding`]): the pair factors s_ij;
 //! 3. **particle pass**: EOS → p_i, signal speed c_i; P_i = σ_i/ρ_i² with σ = −pI + S; effect
 //!    `prepare`; then the dummies' stress terms;
 //! 4. **momentum pass**: a_i^n (stress divergence + effect pair terms + mirror ghosts + dummies), XSPH,
@@ -39,6 +40,7 @@
 //! | `pairs.rs` | one row's pair sums (neighbours and mirror ghosts) |
 //! | `diagnostics.rs` | accessors, energies, state digest, pair statistics, profiling |
 //! | `persist.rs` | checkpoint save and restore |
+//! | `shield.rs` | the three-point crack shielding's pass |
 //! | `view.rs` | [`SimulationView`], the object-safe view of any simulation |
 
 use crate::boundary::{Wall, WallGeometry};
@@ -61,6 +63,7 @@ mod dummy;
 mod pairs;
 mod passes;
 mod persist;
+mod shield;
 mod view;
 
 pub use builder::Builder;
@@ -183,6 +186,23 @@ pub struct Simulation<
     /// The supports of openings excavated during the run (inactive unless
     /// `Builder::excavation`).
     supports: crate::opening::Supports,
+    /// Three-point crack shielding ([`crate::shielding`]; inactive unless
+    /// `Builder::crack_shielding`).
+    shield: Shield,
+}
+
+/// The three-point shielding's per-step state ([`crate::shielding`]); all empty when off.
+#[derive(Clone, Debug, Default)]
+struct Shield {
+    on: bool,
+    /// s_ij per neighbour slot, chunk by chunk (`Simulation::slot_stride`).
+    slot: Vec<f32>,
+    /// The slots per chunk of `slot`.
+    stride: usize,
+    /// Per row: one of its slots has s_ij < 1.
+    row: Vec<bool>,
+    /// `P^c_i = −max(p_i, 0)/ρ_i² I` of the particle pass (× B_i with the corrected momentum).
+    pcomp: Vec<Matrix>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -323,6 +343,9 @@ where
             self.dummy_velocities(false);
         }
         clock.lap(&mut self.profile, |p| &mut p.dummies);
+        if self.shield.on {
+            self.pass_shielding();
+        }
         if self.corrected_momentum {
             self.pass_correction();
         }

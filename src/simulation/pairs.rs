@@ -92,6 +92,7 @@ where
     pub(super) fn row_masks(&self, i: usize) -> bool {
         (C::MASKS && self.fracture_on())
             || (!self.cut_ids.is_empty() && self.cut_offsets[i] != self.cut_offsets[i + 1])
+            || (self.shield.on && self.shield.row[i])
     }
 
     /// The factor of `∇_i W_ij` for the pair (i, j): 0 if the bond crosses a zero-thickness
@@ -105,6 +106,17 @@ where
             self.coupling.factor(self.fr.mode[i], self.fr.mode[j])
         } else {
             1.0
+        }
+    }
+
+    /// [`Self::pair_factor`] of row i's k-th slot times its three-point shielding factor s_ij
+    /// (`sh`: [`Self::shield_row`]), for the gradient sums ([`crate::shielding`]).
+    #[inline]
+    fn slot_factor(&self, i: usize, j: usize, sh: Option<&[f32]>, k: usize) -> f64 {
+        let f = self.pair_factor(i, j);
+        match sh {
+            Some(s) => f * f64::from(s[k]),
+            None => f,
         }
     }
 
@@ -182,9 +194,14 @@ where
             craw += vg * m_j;
         };
         let row = self.nl.row(i);
-        for &j in row {
+        let sh = if MASKS { self.shield_row(i) } else { None };
+        for (k, &j) in row.iter().enumerate() {
             let j = j as usize;
-            let f = if MASKS { self.pair_factor(i, j) } else { 1.0 };
+            let f = if MASKS {
+                self.slot_factor(i, j, sh, k)
+            } else {
+                1.0
+            };
             if MASKS && f == 0.0 {
                 continue;
             }
@@ -265,9 +282,14 @@ where
             count += usize::from(g != Vector::ZERO);
         };
         let row = self.nl.row(i);
-        for &j in row {
+        let sh = if MASKS { self.shield_row(i) } else { None };
+        for (k, &j) in row.iter().enumerate() {
             let j = j as usize;
-            let f = if MASKS { self.pair_factor(i, j) } else { 1.0 };
+            let f = if MASKS {
+                self.slot_factor(i, j, sh, k)
+            } else {
+                1.0
+            };
             let x_ij = x[i] - x[j];
             let g = self.kernel.grad(x_ij, x_ij.length(), self.h);
             add(x_ij, g * f, mass[j] / rho[j]);
@@ -539,6 +561,11 @@ where
         let pairs = X::PAIR && self.effects.pair_active();
         let masked = X::MASKED_PAIRS && self.effects.masked_pairs_active();
         let row = self.nl.row(i);
+        let sh = if MASKS && REAL {
+            self.shield_row(i)
+        } else {
+            None
+        };
         for (k, &j) in row.iter().enumerate().filter(|_| REAL) {
             let j = j as usize;
             let m = if MASKS { self.pair_factor(i, j) } else { 1.0 };
@@ -548,8 +575,17 @@ where
             let x_ij = x[i] - x[j];
             let r = x_ij.length();
             let g = self.kernel.grad(x_ij, r, self.h) * m;
+            // A shielded pair carries s_ij of its tension and shear, all of its compression.
+            let pp = match sh {
+                Some(s) if MASKS && s[k] < 1.0 => {
+                    let s = f64::from(s[k]);
+                    let pc = &self.shield.pcomp;
+                    (pi + pm[j]) * s + (pc[i] + pc[j]) * (1.0 - s)
+                }
+                _ => pi + pm[j],
+            };
             let mut acc = PairAcc {
-                accel: (pi + pm[j]) * g * mass[j],
+                accel: pp * g * mass[j],
                 ..PairAcc::default()
             };
             if pairs {

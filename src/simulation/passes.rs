@@ -219,6 +219,10 @@ where
         let mut pm = std::mem::take(&mut self.de.pmat);
         let mut vol = std::mem::take(&mut self.de.volume);
         let mut sc = std::mem::take(&mut self.de.scratch);
+        let mut pcomp = std::mem::take(&mut self.shield.pcomp);
+        if self.shield.on {
+            pcomp.resize(p.len(), Matrix::ZERO);
+        }
         let nch = p.len().div_ceil(CHUNK);
         let min = self.min_chunks();
         let this = &*self;
@@ -228,11 +232,12 @@ where
             pm.par_chunks_mut(CHUNK),
             vol.par_chunks_mut(CHUNK),
             chunks(&mut sc, CHUNK, nch),
+            chunks(&mut pcomp, CHUNK, nch),
         )
             .into_par_iter()
             .with_min_len(min)
             .enumerate()
-            .for_each(|(ch, (p, c, pm, vol, sc))| {
+            .for_each(|(ch, (p, c, pm, vol, sc, pcomp))| {
                 for r in 0..p.len() {
                     let i = ch * CHUNK + r;
                     let mat = &this.materials[this.de.material[i] as usize];
@@ -245,9 +250,16 @@ where
                     let (pe, se) = this.carried(i, pt.pressure);
                     let sigma = se.total(pe).in_plane();
                     pm[r] = sigma * (1.0 / (rho * rho));
+                    if this.shield.on {
+                        // The compressive part P^c_i = −max(p, 0)/ρ² I a shielded pair keeps.
+                        pcomp[r] = Matrix::IDENTITY * (-pe.max(0.0) / (rho * rho));
+                    }
                     if this.corrected_momentum {
                         // P_i B_i: the corrected momentum's pair term (P_i B_i + P_j B_j)·∇W.
                         pm[r] *= this.de.correction[i];
+                        if this.shield.on {
+                            pcomp[r] *= this.de.correction[i];
+                        }
                     }
                     if X::PREPARE {
                         let ctx = this.particle_ctx(i, t, pt.pressure);
@@ -260,6 +272,7 @@ where
         self.de.pmat = pm;
         self.de.volume = vol;
         self.de.scratch = sc;
+        self.shield.pcomp = pcomp;
     }
 
     #[inline(never)]
@@ -273,12 +286,7 @@ where
         // With the energy equation the pair accelerations are kept for the energy pass.
         let mut pa = std::mem::take(&mut self.pair_accel);
         let stride = if X::ENERGY {
-            let off = &self.nl.offsets;
-            let n = acc.len();
-            let stride = (0..nch)
-                .map(|c| (off[((c + 1) * CHUNK).min(n)] - off[c * CHUNK]) as usize)
-                .max()
-                .unwrap_or(0);
+            let stride = self.slot_stride();
             if pa.len() < nch * stride {
                 // Head room, so that a slightly fuller list after a rebuild does not reallocate.
                 pa.reserve(nch * stride * 5 / 4 - pa.len());

@@ -2,7 +2,7 @@
 
 use crate::common;
 use iksph::Vector;
-use iksph::cracks::{Bridge, Crack, CrackOptions, FailureMap, Feature, analyse};
+use iksph::cracks::{Bridge, Crack, CrackOptions, CrackReport, FailureMap, Feature, analyse};
 use iksph::failure::FailureMode;
 use iksph::fissure::Fissure;
 use iksph::loading::{Record, Sample};
@@ -52,6 +52,17 @@ fn cracks_of(
     times: &[f64],
     fissures: &[Fissure],
 ) -> Vec<Crack> {
+    analysed(x, modes, times, fissures, &record()).cracks
+}
+
+/// The analysis of the lattice map `(x, modes, times)` with `fissures` and `record`.
+fn analysed(
+    x: &[Vector],
+    modes: &[FailureMode],
+    times: &[f64],
+    fissures: &[Fissure],
+    record: &Record,
+) -> CrackReport {
     let map = FailureMap {
         positions: x,
         modes,
@@ -59,7 +70,7 @@ fn cracks_of(
         dx: DX,
         h: 1.2 * DX,
     };
-    analyse(&map, fissures, &record(), &CrackOptions::default(), false).cracks
+    analyse(&map, fissures, record, &CrackOptions::default(), false)
 }
 
 /// A band of length `l` and width `w` through the lattice's centre at `angle` from the load
@@ -148,14 +159,7 @@ fn two_flaws_linked_by_a_band_coalesce() {
     let f1 = Fissure::new(Vector::new(0.060, 0.070), Vector::new(0.080, 0.080)).unwrap();
     let link = Fissure::new(f0.b, f1.a).unwrap();
     let (x, m, t) = lattice(|p| link.distance(p) <= 1.0 * DX);
-    let map = FailureMap {
-        positions: &x,
-        modes: &m,
-        times: &t,
-        dx: DX,
-        h: 1.2 * DX,
-    };
-    let report = analyse(&map, &[f0, f1], &record(), &CrackOptions::default(), false);
+    let report = analysed(&x, &m, &t, &[f0, f1], &record());
     let c = &report.coalescence;
     assert_eq!(c.len(), 1, "{c:?}");
     assert_eq!(
@@ -175,6 +179,59 @@ fn two_flaws_linked_by_a_band_coalesce() {
     // The outer tips grew nothing.
     assert_eq!(report.tips[0].crack, None);
     assert_eq!(report.tips[3].crack, None);
+}
+
+/// A wing grown by the peak, then a slanted band added to it after the peak: the tip's far
+/// direction at the peak is the wing's (parallel to the load), the one at the end is tilted by
+/// the band, and the length when the load first reached 90 % of the peak is the part failed by
+/// then.
+#[test]
+fn the_far_direction_at_the_peak_is_the_grown_wing() {
+    let flaw = Fissure::new(Vector::new(0.040, 0.040), Vector::new(0.050, 0.050)).unwrap();
+    let wing = |p: Vector| (50.5e-3..=52.0e-3).contains(&p.x) && (50.5e-3..=80.0e-3).contains(&p.y);
+    let after = Fissure::new(Vector::new(0.052, 0.080), Vector::new(0.075, 0.103)).unwrap();
+    let (x, modes, _) = lattice(|p| wing(p) || after.distance(p) <= 1.0 * DX);
+    // The wing's lower half fails at t = 0.5, its upper half by the peak (t = 1), the band after.
+    let times: Vec<f64> = x
+        .iter()
+        .zip(&modes)
+        .map(|(&p, m)| match (m.is_failed(), wing(p)) {
+            (false, _) => f64::NAN,
+            (true, true) if p.y <= 65.0e-3 => 0.5,
+            (true, true) => 1.0,
+            (true, false) => 2.0,
+        })
+        .collect();
+    let sample = |step, time, stress| Sample {
+        step,
+        time,
+        stress,
+        ..Sample::default()
+    };
+    let record = Record {
+        samples: vec![
+            sample(1, 0.25, 0.5e6),
+            sample(2, 0.5, 0.9e6),
+            sample(3, 1.0, 1.0e6),
+            sample(4, 2.0, 0.5e6),
+        ],
+        peak: 2,
+        ..Record::default()
+    };
+    let report = analysed(&x, &modes, &times, &[flaw], &record);
+    let tip = &report.tips[1];
+    println!("{tip:?}");
+    let at_peak = tip.far_direction_at_peak_deg.expect("a wing by the peak");
+    let at_end = tip.far_direction_deg.expect("a crack at the end");
+    assert!(at_peak.abs() < 2.0, "at the peak {at_peak}");
+    assert!(at_end > 15.0, "at the end {at_end}");
+    let l90 = tip.length_at_90_percent_peak_m.unwrap();
+    let lpk = tip.length_at_peak_m.unwrap();
+    assert!((lpk - 0.030).abs() < 2.0 * DX, "at the peak {lpk}");
+    assert!((l90 - 0.015).abs() < 2.0 * DX, "at 90 % {l90}");
+    // The other tip grew nothing.
+    assert_eq!(report.tips[0].crack, None);
+    assert_eq!(report.tips[0].length_at_90_percent_peak_m, None);
 }
 
 proptest! {
@@ -238,14 +295,7 @@ fn growth_history_follows_a_growing_crack() {
         samples,
         ..Record::default()
     };
-    let map = FailureMap {
-        positions: &x,
-        modes: &modes,
-        times: &times,
-        dx: DX,
-        h: 1.2 * DX,
-    };
-    let report = analyse(&map, &[], &record, &CrackOptions::default(), false);
+    let report = analysed(&x, &modes, &times, &[], &record);
     assert_eq!(report.cracks.len(), 1);
     let g = &report.growth;
     assert_eq!(g.len(), 40, "one point per sample it grew");

@@ -11,7 +11,15 @@ fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> BarOutcome {
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| NotchedBar { dx, band }.run().unwrap())
+    pool.install(|| {
+        NotchedBar {
+            dx,
+            band,
+            shielding: false,
+        }
+        .run()
+        .unwrap()
+    })
 }
 
 fn band(g_f: f64) -> CrackBand {

@@ -28,6 +28,7 @@ mod packing;
 mod peers;
 mod rock_tests;
 mod scenes;
+mod shielding;
 mod specimens;
 mod stability;
 mod validation;
