@@ -55,6 +55,27 @@ pub struct BarOutcome {
     pub seconds: f64,
 }
 
+/// The end grips of a bar of length `length` \[m\] along x from x = 0: the particles within
+/// [`GRIP`] of either end move apart at `speed` \[m/s\] each (−speed at x = 0, +speed at the
+/// other end); the rest is free. The notched bar's loading, shared by the tests that pull bars.
+pub fn grips(
+    length: f64,
+    speed: f64,
+) -> PrescribedVelocity<impl Fn(f64, Vector) -> Option<Vector> + Send + Sync + Copy> {
+    PrescribedVelocity::new(move |_t, x: Vector| {
+        if x.x < GRIP {
+            Some(Vector::new(-speed, 0.0))
+        } else if x.x > length - GRIP {
+            Some(Vector::new(speed, 0.0))
+        } else {
+            None
+        }
+    })
+}
+
+/// Length of each end grip of [`grips`] \[m\].
+pub const GRIP: f64 = 0.004;
+
 impl NotchedBar {
     /// Bar length \[m\].
     pub const LENGTH: f64 = 0.04;
@@ -74,15 +95,7 @@ impl NotchedBar {
         )?;
         s.seed_fissures(&[notch], &Pdsm::new(dx).with_action(PdsmAction::Cut))?;
         let v = 0.05;
-        let pull = PrescribedVelocity::new(move |_t, x: Vector| {
-            if x.x < 0.004 {
-                Some(Vector::new(-v, 0.0))
-            } else if x.x > l - 0.004 {
-                Some(Vector::new(v, 0.0))
-            } else {
-                None
-            }
-        });
+        let pull = grips(l, v);
         let b = Simulation::builder(s)
             .material(
                 Material::elastic(crate::paper::paper_rock())

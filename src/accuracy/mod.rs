@@ -32,7 +32,7 @@ use std::time::Instant;
 
 mod bar;
 mod hole;
-pub use bar::{BarOutcome, NotchedBar};
+pub use bar::{BarOutcome, GRIP, NotchedBar, grips};
 pub use contacts::{FirstFailures, Onset, first_failures};
 pub use hole::{Hole, HoleOutcome, HolePacking, kirsch_displacement, kirsch_stress};
 

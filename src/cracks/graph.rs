@@ -167,9 +167,10 @@ pub(super) fn geodesic(
     (dist, pred)
 }
 
-/// The farthest reached point of a distance field, if any: among the points within a relative
-/// 10⁻⁹ of the largest distance, the lowest index (so that round-off in the coordinates — a
-/// translated or rotated map — cannot change which of two equally far points is taken).
+/// The farthest reached point of a distance field, if any: among the reached points (finite
+/// distance) within a relative 10⁻⁹ of the largest distance, the lowest index (so that
+/// round-off in the coordinates — a translated or rotated map — cannot change which of two
+/// equally far points is taken).
 pub(super) fn farthest(dist: &[f64], among: &[usize]) -> Option<(usize, f64)> {
     let max = among
         .iter()
@@ -182,7 +183,7 @@ pub(super) fn farthest(dist: &[f64], among: &[usize]) -> Option<(usize, f64)> {
     among
         .iter()
         .copied()
-        .filter(|&i| dist[i] >= max - 1e-9 * max.abs())
+        .filter(|&i| dist[i].is_finite() && dist[i] >= max - 1e-9 * max.abs())
         .min()
         .map(|i| (i, dist[i]))
 }
@@ -201,6 +202,12 @@ mod tests {
         assert_eq!(d[4], 4.0);
         assert_eq!(pred[4], 3);
         assert_eq!(farthest(&d, &[0, 1, 2, 3, 4]), Some((4, 4.0)));
+        // Unreached points are never the farthest, whatever their index (a crack's earlier
+        // particles need not be connected: its length then is its first particle's part's).
+        let split = vec![true, true, false, true, true];
+        let (d, _) = geodesic(&pts, (&o, &a), &split, &[3]);
+        assert_eq!(farthest(&d, &[0, 1, 3, 4]), Some((4, 1.0)));
+        assert_eq!(farthest(&d, &[0, 1]), None);
         let mut uf = UnionFind::new(5);
         uf.union(0, 1);
         uf.union(3, 4);

@@ -289,7 +289,8 @@ pub struct Stage {
 }
 
 /// One point of a crack's growth history: the particles of the (final) crack failed by a
-/// sample, and their length (the geodesic diameter of that subset, as [`Crack::length_m`]).
+/// sample, and their length (the geodesic diameter of that subset, as [`Crack::length_m`];
+/// where the subset is not yet connected, of the part that holds its first failed particle).
 #[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct Growth {
     /// The crack's id at the end.

@@ -195,6 +195,10 @@ pub struct Simulation<
 #[derive(Clone, Debug, Default)]
 struct Shield {
     on: bool,
+    /// A particle has failed: the pass runs from then on (failures never heal; before the
+    /// first one every s_ij is 1, so skipping the pass changes no bit). Recomputed from the
+    /// failure state after a restore.
+    active: bool,
     /// s_ij per neighbour slot, chunk by chunk (`Simulation::slot_stride`).
     slot: Vec<f32>,
     /// The slots per chunk of `slot`.
@@ -344,7 +348,14 @@ where
         }
         clock.lap(&mut self.profile, |p| &mut p.dummies);
         if self.shield.on {
-            self.pass_shielding();
+            self.shield.active = self.shield.active || self.fr.mode.iter().any(|m| m.is_failed());
+            if self.shield.active {
+                self.pass_shielding();
+            } else if self.shield.row.len() != self.st.position.len() {
+                // No row is shielded yet (the flags stay false until the pass first runs).
+                self.shield.row.clear();
+                self.shield.row.resize(self.st.position.len(), false);
+            }
         }
         if self.corrected_momentum {
             self.pass_correction();

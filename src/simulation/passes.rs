@@ -220,7 +220,7 @@ where
         let mut vol = std::mem::take(&mut self.de.volume);
         let mut sc = std::mem::take(&mut self.de.scratch);
         let mut pcomp = std::mem::take(&mut self.shield.pcomp);
-        if self.shield.on {
+        if self.shield.active {
             pcomp.resize(p.len(), Matrix::ZERO);
         }
         let nch = p.len().div_ceil(CHUNK);
@@ -250,14 +250,14 @@ where
                     let (pe, se) = this.carried(i, pt.pressure);
                     let sigma = se.total(pe).in_plane();
                     pm[r] = sigma * (1.0 / (rho * rho));
-                    if this.shield.on {
+                    if this.shield.active {
                         // The compressive part P^c_i = −max(p, 0)/ρ² I a shielded pair keeps.
                         pcomp[r] = Matrix::IDENTITY * (-pe.max(0.0) / (rho * rho));
                     }
                     if this.corrected_momentum {
                         // P_i B_i: the corrected momentum's pair term (P_i B_i + P_j B_j)·∇W.
                         pm[r] *= this.de.correction[i];
-                        if this.shield.on {
+                        if this.shield.active {
                             pcomp[r] *= this.de.correction[i];
                         }
                     }

@@ -1,9 +1,9 @@
 //! Three-point crack shielding (issue 16, `iksph::shielding`): it cuts the tension that jumps a
-//! failed column of a pulled bar, the pair terms stay antisymmetric, the result does not depend
-//! on the thread count, and the scene field is checked.
+//! failed column of a pulled bar, it changes no bit before the first failure, the pair terms
+//! stay antisymmetric, the result does not depend on the thread count, and the scene field is
+//! checked.
 
 use crate::common;
-use iksph::effects::PrescribedVelocity;
 use iksph::fissure::{Fissure, Pdsm, PdsmAction};
 use iksph::prelude::*;
 
@@ -37,16 +37,7 @@ fn pulled(shielding: bool, threads: usize, t: f64) -> (f64, u64, usize) {
         .build()
         .unwrap();
     pool.install(|| {
-        let v = 0.05;
-        let pull = PrescribedVelocity::new(move |_t, x: Vector| {
-            if x.x < 0.004 {
-                Some(Vector::new(-v, 0.0))
-            } else if x.x > L - 0.004 {
-                Some(Vector::new(v, 0.0))
-            } else {
-                None
-            }
-        });
+        let pull = iksph::accuracy::grips(L, 0.05);
         let mut sim = Simulation::builder(cracked_bar())
             .material(strong_rock())
             .crack_shielding(shielding)
@@ -107,6 +98,30 @@ fn shielding_does_not_depend_on_the_thread_count() {
     let (_, a, _) = pulled(true, 1, 10e-6);
     let (_, b, _) = pulled(true, 2, 10e-6);
     assert_eq!(a, b);
+}
+
+/// Before the first failure shielding changes no bit (a bar with nothing failed, pulled for
+/// 10 µs, same digest). This guards the skip's correctness — the pass and P^c are left out until
+/// a particle has failed — not its saving, which only a count of instructions shows
+/// (docs/fracture.md, callgrind −6.4 %).
+#[test]
+fn shielding_changes_nothing_before_the_first_failure() {
+    let digest = |shielding: bool| {
+        let bar = Specimen::rectangle(Vector::ZERO, Vector::new(L, H), DX).unwrap();
+        let mut sim = Simulation::builder(bar)
+            .material(strong_rock())
+            .crack_shielding(shielding)
+            .effects((
+                iksph::accuracy::grips(L, 0.05),
+                ArtificialViscosity::new(0.3, 0.3).unwrap(),
+            ))
+            .build()
+            .unwrap();
+        sim.run_until(10e-6).unwrap();
+        assert!(!sim.failure_modes().unwrap().iter().any(|m| m.is_failed()));
+        sim.state_digest()
+    };
+    assert_eq!(digest(true), digest(false));
 }
 
 /// A free cracked bar vibrating with shielding keeps its linear momentum to round-off: every

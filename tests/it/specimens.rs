@@ -262,6 +262,39 @@ fn two_flaws_grow_wings_and_coalesce() {
     assert!(link, "the failed zone does not link the inner tips");
 }
 
+/// Specimen (3), paper Sec. 5.3: the wings grow most in the middle of the echelon array and
+/// least at its sides. The crack length at the tips of the middle column's five flaws against
+/// each outer column's, when the run stops (the load fallen to 60 % of the peak), at Δx 3.75 mm:
+/// measured 138.4 against 71.6 mm (1.9×; 188.5 against 106.0 mm at 2.5 mm). At the peak the
+/// reading depends on Δx (middle 15.6 against 14.3 mm at 3.75 mm, 16.7 against 27.2 mm at
+/// 2.5 mm, 58 against 19 mm at the default 1.875 mm: docs/specimens.md), so it is not asserted.
+#[test]
+fn flaw_array_cracks_grow_most_in_the_middle_column() {
+    let test = Compression::flaw_array(3.75e-3);
+    let (rec, _, report) = run_flawed(&test);
+    // Fissures are numbered row by row, three columns each (Compression::flaw_array).
+    let column = |at: fn(&iksph::cracks::Tip) -> Option<f64>| {
+        let mut c = [0.0; 3];
+        for tip in &report.tips {
+            c[tip.fissure % 3] += at(tip).unwrap_or(0.0) * 1e3;
+        }
+        c
+    };
+    let (end, peak) = (
+        column(|t| t.length_at_end_m),
+        column(|t| t.length_at_peak_m),
+    );
+    println!(
+        "flaw array: peak {:.2} MPa; crack length at the tips by column (outer, middle, outer) at the peak {peak:.1?} mm, at the end {end:.1?} mm",
+        rec.peak_sample().stress / 1e6
+    );
+    assert_eq!(report.tips.len(), 30, "every tip analysed");
+    assert!(
+        end[1] > 1.5 * end[0] && end[1] > 1.5 * end[2],
+        "the middle column's cracks are not the longest: {end:?} mm"
+    );
+}
+
 #[test]
 fn jointed_slope_fails_at_joint_tips_then_mobilises() {
     // Issue 16, target 5 (coarse): the first failures on the joints, and at mobilisation a
