@@ -6,8 +6,9 @@
 //! P' = σ_t π D / (2 · 0.960) = 163.6 kN/m (Hondros factor for 2α = 20°).
 //!
 //! Flags: `--dx <m>`, `--rate <m/s>` (platen closing speed), `--coupling degrade|pair|row`,
-//! `--out <dir>`, `--quiet`; the example runs the disc's scene through the same path as
-//! `iksph run` and writes the same files, then prints the checks of PHYSICS.md C5.
+//! `--packing square|hexagonal|jittered` (with `--jitter-fraction <f>`, `--jitter-seed <n>`),
+//! `--shielding`, `--out <dir>`, `--quiet`; the example runs the disc's scene through the same path
+//! as `iksph run` and writes the same files, then prints the checks of PHYSICS.md C5.
 //!
 //! What the flags cost and buy (docs/accuracy-cost.md): `--dx 1e-3` is ≈ 6× faster than the
 //! default 0.5 mm and within 0.8 % of the reference (0.5 mm: +6.3 %; 2 mm: +29 %); a 2× faster

@@ -9,9 +9,10 @@
 //! (en-echelon bridges).
 //!
 //! Flags: `--dx <m>` (particle spacing), `--rate <m/s>` (platen closing speed; cost ∝ 1/rate),
-//! `--coupling degrade|pair|row` (fracture coupling, default degrade), `--out <dir>`,
-//! `--quiet`. The example runs the specimen's scene (`cargo run --release -- new NAME`) with the
-//! flags applied, through the same path as `iksph run`, and writes the same files.
+//! `--coupling degrade|pair|row` (fracture coupling, default degrade), `--packing
+//! square|hexagonal|jittered` (with `--jitter-fraction <f>`, `--jitter-seed <n>`), `--shielding`,
+//! `--out <dir>`, `--quiet`. The example runs the specimen's scene (`cargo run --release -- new
+//! NAME`) with the flags applied, through the same path as `iksph run`, and writes the same files.
 //!
 //! What the flags cost and buy (measured on the intact UCS, docs/accuracy-cost.md): `--dx
 //! 1.25e-3` is ≈ 6× faster than the default 0.625 mm for 2.8 % instead of 1.9 % UCS error

@@ -13,9 +13,10 @@
 //! surface at mobilisation and the share of particles failed by then), and writes failure maps
 //! and the max-principal-stress map (like Fig. 11b).
 //!
-//! Flags: `--dx <m>`, `--rate <1/s>` (overload rate λ), `--coupling degrade|pair|row`,
-//! `--out <dir>`, `--quiet`; the example runs the slope's scene through the same path as
-//! `iksph run` and writes the same files.
+//! Flags: `--dx <m>`, `--rate <1/s>` (overload rate λ), `--coupling degrade|pair|row`, `--packing
+//! square|hexagonal|jittered` (with `--jitter-fraction <f>`, `--jitter-seed <n>`), `--shielding`,
+//! `--out <dir>`, `--quiet`; the example runs the slope's scene through the same path as `iksph
+//! run` and writes the same files.
 //!
 //! Run: `cargo run --release --example jointed_slope`
 mod common;

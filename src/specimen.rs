@@ -96,6 +96,31 @@ pub enum Packing {
         /// Seed of the offsets.
         seed: u64,
     },
+    /// The jittered lattice (`fraction`, `seed` as for [`Packing::Jittered`]), then relaxed so
+    /// that every interior particle's kernel-gradient sum `E_i = Σ_j Δx² ∇_i W_ij` (cubic
+    /// spline, smoothing length `h_over_dx` Δx) vanishes: on the jittered lattice it does not
+    /// (|E_i| Δx ≈ 0.03 mean at f = 0.05, 0.12 at f = 0.2), so a uniform stress σ exerts the
+    /// spurious force 2σ V_i E_i on each particle, the body deforms non-affinely and the
+    /// particle stresses scatter (σ_yy ±14 % in uniaxial compression at f = 0.05,
+    /// docs/fracture.md). The relaxation moves the particles against E_i, as the
+    /// background-pressure packing algorithms do (Colagrossi et al., Phys. Rev. E 85, 2012;
+    /// Negi & Ramachandran, CMAME 2021): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i` until
+    /// max |E_i| Δx ≤ 0.005 or 1 000 steps (f = 0.05 needs about 40). Interior: every node
+    /// within 2h + Δx of it is in the region and the box; the others (the specimen's skin,
+    /// where the support is cut off and E_i ≠ 0 at any packing) keep their jittered places,
+    /// so faces on the box stay lattice rows. The disorder stays (in a 50 × 100 Δx box the
+    /// mean offset from the lattice is 65 % of the jittered one's at f = 0.05 and 47 % at
+    /// f = 0.2, where it is 1.9× the f = 0.05 jitter's; tests/it/packing.rs); each offset is
+    /// kept within ±Δx/2 per axis, and each area is the Voronoi cell among the relaxed nodes.
+    Relaxed {
+        /// Largest offset along each axis before the relaxation, as a fraction of Δx.
+        fraction: f64,
+        /// Seed of the offsets.
+        seed: u64,
+        /// Smoothing length over Δx of the kernel whose gradient sum is relaxed (the run's
+        /// h/Δx), in \[1, 2\].
+        h_over_dx: f64,
+    },
 }
 
 impl Specimen {
@@ -276,7 +301,7 @@ impl Specimen {
                     }
                 }
             }
-            Packing::Jittered { fraction, seed } => {
+            Packing::Jittered { fraction, seed } | Packing::Relaxed { fraction, seed, .. } => {
                 crate::error::in_range(
                     "jitter_fraction",
                     fraction,
@@ -287,6 +312,7 @@ impl Specimen {
                 let mut rng = crate::math::SplitMix(seed);
                 let (nx, ny) = lattice("fill", size.x / dx, size.y / dx)?;
                 let mut grid = Vec::with_capacity(nx * ny);
+                let mut member = Vec::with_capacity(nx * ny);
                 let mut kept = Vec::new();
                 for j in 0..ny {
                     for i in 0..nx {
@@ -304,12 +330,17 @@ impl Specimen {
                         // The node decides membership, so the particle count and area are the
                         // square lattice's; the offset then moves the particle.
                         grid.push(node + off);
+                        member.push(inside(node));
                         if inside(node) {
-                            pos.push(node + off);
                             kept.push((i, j));
                         }
                     }
                 }
+                if let Packing::Relaxed { h_over_dx, .. } = packing {
+                    crate::error::in_range("h_over_dx", h_over_dx, 1.0, 2.0, "must be in [1, 2]")?;
+                    relax(&mut grid, (nx, ny), &member, (lo, dx), h_over_dx * dx);
+                }
+                pos.extend(kept.iter().map(|&(i, j)| grid[j * nx + i]));
                 // Each particle's area is its Voronoi cell among every jittered node of the
                 // box (kept or not, so a particle on the region's edge gets a full cell as on
                 // the square lattice), clipped to the box.
@@ -604,6 +635,55 @@ impl Specimen {
             lo - Vector::splat(0.5 * self.dx),
             hi + Vector::splat(0.5 * self.dx),
         )
+    }
+}
+
+/// Relax the jittered `n.0 × n.1` row-major `grid` of nodes (lattice origin and spacing `lo`,
+/// `dx`; `member`: the node is in the region) toward a vanishing kernel-gradient sum at its
+/// interior nodes ([`Packing::Relaxed`]): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i`,
+/// `E_i = Σ_j Δx² ∇_i W_ij` over the member nodes, each offset from its lattice node clamped to
+/// ±Δx/2 per axis, until max |E_i| Δx ≤ 0.005 or 1 000 steps. Each step reads the previous
+/// positions only, so the result does not depend on the thread count.
+fn relax(grid: &mut [Vector], n: (usize, usize), member: &[bool], (lo, dx): (Vector, f64), h: f64) {
+    use crate::kernel::{CubicSpline, Kernel};
+    // Nodes that can lie within the support 2h: 2h plus two offsets of at most Δx/2.
+    let reach = (2.0 * h / dx + 1.0).ceil() as usize;
+    let window = |c: usize, len: usize| c.saturating_sub(reach)..(c + reach + 1).min(len);
+    // Interior: every node within `reach` rows and columns is in the box and the region.
+    let free: Vec<usize> = (0..n.0 * n.1)
+        .filter(|&k| {
+            let (i, j) = (k % n.0, k / n.0);
+            i >= reach
+                && j >= reach
+                && i + reach < n.0
+                && j + reach < n.1
+                && window(j, n.1).all(|jj| window(i, n.0).all(|ii| member[jj * n.0 + ii]))
+        })
+        .collect();
+    let (v, kernel) = (dx * dx, CubicSpline);
+    let sum = |grid: &[Vector], k: usize| {
+        let (i, j) = (k % n.0, k / n.0);
+        let p = grid[k];
+        window(j, n.1)
+            .flat_map(|jj| window(i, n.0).map(move |ii| jj * n.0 + ii))
+            .filter(|&m| m != k)
+            .map(|m| {
+                let x = p - grid[m];
+                kernel.grad(x, x.length(), h) * v
+            })
+            .fold(Vector::ZERO, |a, b| a + b)
+    };
+    for _ in 0..1000 {
+        let e: Vec<Vector> = free.par_iter().map(|&k| sum(grid, k)).collect();
+        if e.iter().all(|g| g.length() * dx <= 0.005) {
+            return;
+        }
+        for (&k, g) in free.iter().zip(&e) {
+            let node = lo + Vector::new((k % n.0) as f64 + 0.5, (k / n.0) as f64 + 0.5) * dx;
+            let off = (grid[k] - *g * (0.1 * v) - node)
+                .clamp(Vector::splat(-0.5 * dx), Vector::splat(0.5 * dx));
+            grid[k] = node + off;
+        }
     }
 }
 

@@ -5,7 +5,7 @@
 
 use clap::Parser;
 use iksph::coupling::CouplingKind;
-use iksph::scene::{RunOptions, RunOutcome, Scene};
+use iksph::scene::{PackingKind, RunOptions, RunOutcome, Scene};
 use std::path::PathBuf;
 
 /// Command-line flags of a specimen example.
@@ -21,12 +21,38 @@ pub struct Flags {
     /// (row_mask).
     #[arg(long)]
     pub coupling: Option<CouplingKind>,
+    /// Particle packing: square (the scene's default), hexagonal, jittered or relaxed
+    /// (`[specimen] packing`).
+    #[arg(long, value_parser = packing_kind)]
+    pub packing: Option<PackingKind>,
+    /// Largest jitter offset over Δx, with `--packing jittered` or `relaxed` [default 0.2].
+    #[arg(long)]
+    pub jitter_fraction: Option<f64>,
+    /// Seed of the jitter, with `--packing jittered` or `relaxed` [default 1].
+    #[arg(long)]
+    pub jitter_seed: Option<u64>,
+    /// Three-point crack shielding (`[failure] shielding = true`).
+    #[arg(long)]
+    pub shielding: bool,
     /// Output folder [default: out/<example>].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `--packing`: the scene-file names of `[specimen] packing`.
+fn packing_kind(s: &str) -> Result<PackingKind, String> {
+    match s {
+        "square" => Ok(PackingKind::Square),
+        "hexagonal" => Ok(PackingKind::Hexagonal),
+        "jittered" => Ok(PackingKind::Jittered),
+        "relaxed" => Ok(PackingKind::Relaxed),
+        _ => Err(format!(
+            "{s:?} is not a packing: square, hexagonal, jittered or relaxed"
+        )),
+    }
 }
 
 /// The scene of example `name` with the flags applied, and its output folder.
@@ -46,6 +72,13 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     if let Some(c) = flags.coupling {
         scene.failure.coupling = c;
     }
+    if let Some(p) = flags.packing {
+        scene.specimen.packing = p;
+    }
+    // Left as given otherwise: the scene check refuses jitter fields without a jittered packing.
+    scene.specimen.jitter_fraction = flags.jitter_fraction.or(scene.specimen.jitter_fraction);
+    scene.specimen.jitter_seed = flags.jitter_seed.or(scene.specimen.jitter_seed);
+    scene.failure.shielding |= flags.shielding;
     let out = flags
         .out
         .clone()

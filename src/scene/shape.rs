@@ -12,7 +12,7 @@ use crate::specimen::{Packing, Specimen};
 /// `[specimen] packing` (with its jitter fields) as the library's [`Packing`].
 fn packing(scene: &Scene) -> Check<Packing> {
     let sp = &scene.specimen;
-    let why = "only with packing = \"jittered\"";
+    let why = "only with packing = \"jittered\" or \"relaxed\"";
     match sp.packing {
         PackingKind::Square | PackingKind::Hexagonal => {
             unused("specimen.jitter_fraction", &sp.jitter_fraction, why)?;
@@ -23,7 +23,7 @@ fn packing(scene: &Scene) -> Check<Packing> {
                 Packing::Hexagonal
             })
         }
-        PackingKind::Jittered => {
+        PackingKind::Jittered | PackingKind::Relaxed => {
             let fraction = non_negative(
                 "specimen.jitter_fraction",
                 sp.jitter_fraction.unwrap_or(0.2),
@@ -34,9 +34,15 @@ fn packing(scene: &Scene) -> Check<Packing> {
                     format!("must lie in [0, 0.5], got {fraction}"),
                 );
             }
-            Ok(Packing::Jittered {
-                fraction,
-                seed: sp.jitter_seed.unwrap_or(1),
+            let seed = sp.jitter_seed.unwrap_or(1);
+            Ok(if sp.packing == PackingKind::Jittered {
+                Packing::Jittered { fraction, seed }
+            } else {
+                Packing::Relaxed {
+                    fraction,
+                    seed,
+                    h_over_dx: sp.h_over_dx,
+                }
             })
         }
     }

@@ -108,13 +108,14 @@ pub struct SpecimenSpec {
     /// Smoothing length over spacing, h/Δx ∈ \[1, 2\] (default 1.2).
     #[serde(default = "default_h_over_dx")]
     pub h_over_dx: f64,
-    /// `square` (default), `hexagonal` or `jittered` (`specimen::Packing`).
+    /// `square` (default), `hexagonal`, `jittered` or `relaxed` (`specimen::Packing`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub packing: PackingKind,
-    /// Largest jitter offset over Δx, in \[0, 0.5\] (`packing = "jittered"` only; default 0.2).
+    /// Largest jitter offset over Δx, in \[0, 0.5\] (`packing = "jittered"` or `"relaxed"` only;
+    /// default 0.2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jitter_fraction: Option<f64>,
-    /// Seed of the jitter (`packing = "jittered"` only; default 1).
+    /// Seed of the jitter (`packing = "jittered"` or `"relaxed"` only; default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jitter_seed: Option<u64>,
 }
@@ -134,6 +135,9 @@ pub enum PackingKind {
     Hexagonal,
     /// The square lattice with seeded random offsets.
     Jittered,
+    /// The jittered lattice relaxed to a vanishing kernel-gradient sum inside
+    /// (`specimen::Packing::Relaxed`, with the scene's h/Δx).
+    Relaxed,
 }
 
 fn default_h_over_dx() -> f64 {

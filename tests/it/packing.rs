@@ -1,5 +1,5 @@
-//! Packings (issue 16): the square, hexagonal and jittered fills of a region, as a library and a
-//! scene option.
+//! Packings (issue 16): the square, hexagonal, jittered and relaxed fills of a region, as a
+//! library and a scene option.
 
 use iksph::Vector;
 use iksph::scene::Scene;
@@ -128,6 +128,116 @@ fn jitter_is_seeded_and_bounded() {
     assert!(bad.unwrap_err().to_string().contains("jitter_fraction"));
 }
 
+/// `|Σ_j Δx² ∇_i W_ij| Δx` (cubic spline, h = 1.2 Δx) of every particle of `s` at least
+/// `margin` from the box's faces.
+fn gradient_sums(s: &Specimen, margin: f64) -> Vec<f64> {
+    use iksph::kernel::{CubicSpline, Kernel};
+    let (dx, x) = (1e-3, s.positions());
+    let h = 1.2 * dx;
+    let inner =
+        |p: &Vector| p.x > margin && p.x < 0.05 - margin && p.y > margin && p.y < 0.1 - margin;
+    x.iter()
+        .filter(|p| inner(p))
+        .map(|&p| {
+            let g = x
+                .iter()
+                .filter(|&&q| q != p && (p - q).length() < 2.0 * h)
+                .map(|&q| CubicSpline.grad(p - q, (p - q).length(), h) * (dx * dx))
+                .fold(Vector::ZERO, |a, b| a + b);
+            g.length() * dx
+        })
+        .collect()
+}
+
+/// The relaxed packing (issue 16): its interior particles have a vanishing kernel-gradient
+/// sum (max |E_i| Δx ≤ 0.005, against ≈ 0.03 mean on the jittered lattice at f = 0.05 and
+/// ≈ 0.12 at f = 0.2), it stays disordered (its mean offset from the lattice 65 % of the
+/// jittered one's at f = 0.05 and 47 % at f = 0.2, asked: 40 %; at f = 0.2 1.9× the jittered
+/// f = 0.05 lattice's, asked: 1.5×, which has 90× its mean |E|), its skin keeps the jittered
+/// places, its offsets stay within Δx/2 and its Voronoi areas tile the box.
+#[test]
+fn relaxed_packing_cancels_the_kernel_gradient_sum_inside() {
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let sq = box_fill(Packing::Square);
+    let mean_offset = |s: &Specimen| {
+        let o: Vec<f64> = s
+            .positions()
+            .iter()
+            .zip(sq.positions())
+            .map(|(p, q)| (*p - *q).length())
+            .collect();
+        mean(&o)
+    };
+    let mut jittered_offset = Vec::new();
+    for fraction in [0.05, 0.2] {
+        let seed = 3;
+        let jit = box_fill(Packing::Jittered { fraction, seed });
+        let rel = box_fill(Packing::Relaxed {
+            fraction,
+            seed,
+            h_over_dx: 1.2,
+        });
+        assert_eq!(rel.len(), jit.len());
+        // Relaxed: 4 rows (2h + Δx) inside; measured from 4.5 Δx to stay clear of the skin.
+        let (ej, er) = (gradient_sums(&jit, 4.5e-3), gradient_sums(&rel, 4.5e-3));
+        let worst = er.iter().fold(0.0f64, |a, &b| a.max(b));
+        let (mj, mr) = (mean_offset(&jit), mean_offset(&rel));
+        println!(
+            "f = {fraction}: |E| dx jittered mean {:.4}, relaxed mean {:.5} max {worst:.5}; mean offset from the lattice jittered {:.4} dx, relaxed {:.4} dx",
+            mean(&ej),
+            mean(&er),
+            mj / 1e-3,
+            mr / 1e-3
+        );
+        assert!(
+            mean(&ej) > 0.4 * fraction,
+            "f {fraction}: jittered {}",
+            mean(&ej)
+        );
+        assert!(worst <= 0.005 + 1e-12, "f {fraction}: relaxed max {worst}");
+        assert!(mr > 0.4 * mj, "f {fraction}: relaxed {mr}, jittered {mj}");
+        jittered_offset.push((mj, mr, mean(&ej)));
+        let offsets_bounded = rel
+            .positions()
+            .iter()
+            .zip(sq.positions())
+            .all(|(p, q)| (*p - *q).abs().max_element() <= 0.5e-3 + 1e-15);
+        assert!(offsets_bounded);
+        // The skin (within 4 rows of a face) is where the jitter put it.
+        let skin = |p: &Vector| p.x < 4e-3 || p.x > 0.046 || p.y < 4e-3 || p.y > 0.096;
+        for ((p, q), l) in rel
+            .positions()
+            .iter()
+            .zip(jit.positions())
+            .zip(sq.positions())
+        {
+            if skin(l) {
+                assert_eq!(p, q);
+            }
+        }
+        let total: f64 = rel.areas().iter().sum();
+        assert!((total / 0.005 - 1.0).abs() < 1e-12, "total area {total}");
+    }
+    // More disorder than the f = 0.05 jitter, with a far smaller gradient sum.
+    let ((j05, _, _), (_, r20, _)) = (jittered_offset[0], jittered_offset[1]);
+    assert!(
+        r20 > 1.5 * j05,
+        "relaxed f = 0.2 {r20}, jittered f = 0.05 {j05}"
+    );
+    let bad = Specimen::filled(
+        Vector::ZERO,
+        Vector::ONE,
+        0.1,
+        Packing::Relaxed {
+            fraction: 0.1,
+            seed: 1,
+            h_over_dx: 2.5,
+        },
+        |_| true,
+    );
+    assert!(bad.unwrap_err().to_string().contains("h_over_dx"));
+}
+
 fn single_flaw_with(extra: &str) -> Result<Scene, iksph::scene::SceneError> {
     let text = Scene::example("single_flaw")
         .unwrap()
@@ -151,8 +261,15 @@ fn scene_packing_builds_its_fill() {
         .build()
         .unwrap()
         .specimen;
+    let rel = single_flaw_with("packing = \"relaxed\"\njitter_fraction = 0.1\njitter_seed = 4\n")
+        .unwrap()
+        .build()
+        .unwrap()
+        .specimen;
     assert_ne!(sq.positions(), hex.positions());
     assert_ne!(sq.positions(), jit.positions());
+    assert_ne!(jit.positions(), rel.positions());
+    assert_eq!(jit.len(), rel.len());
     assert!((hex.len() as f64 / sq.len() as f64 - 1.0).abs() < 0.05);
     let e = single_flaw_with("jitter_fraction = 0.1\n").unwrap_err();
     assert_eq!(e.field, "specimen.jitter_fraction");
