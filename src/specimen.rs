@@ -105,8 +105,9 @@ pub enum Packing {
     /// docs/fracture.md). The relaxation moves the particles against E_i, as the
     /// background-pressure packing algorithms do (Colagrossi et al., Phys. Rev. E 85, 2012;
     /// Negi & Ramachandran, CMAME 2021): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i` until
-    /// max |E_i| Δx ≤ 0.005 or 1 000 steps (f = 0.05 needs about 40). Interior: every node
-    /// within 2h + Δx of it is in the region and the box; the others (the specimen's skin,
+    /// max |E_i| Δx ≤ 0.005 or 1 000 steps (a prototype of the same steps needed ≈ 40 at
+    /// f = 0.05; 200 did not suffice at f = 0.2). Interior: every node within 2h + Δx of it
+    /// is in the region and the box; the others (the specimen's skin,
     /// where the support is cut off and E_i ≠ 0 at any packing) keep their jittered places,
     /// so faces on the box stay lattice rows. The disorder stays (in a 50 × 100 Δx box the
     /// mean offset from the lattice is 65 % of the jittered one's at f = 0.05 and 47 % at
