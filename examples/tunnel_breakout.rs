@@ -13,13 +13,16 @@
 //! and prints a table ending with the line `largest depth error: <pct>` (against Martin's
 //! line, over the ratios run).
 //!
-//! Flags: `--radius-over-dx <n>`, `--ratios 0.6,0.8,1.0`, `--out <dir>`.
+//! Flags: `--radius-over-dx <n>`, `--ratios 0.6,0.8,1.0`, `--packing
+//! square|hexagonal|jittered|relaxed` (with `--jitter-fraction <f>`, `--jitter-seed <n>`),
+//! `--residual-friction <μ_r>`, `--out <dir>`.
 //!
 //! Run: `cargo run --release --example tunnel_breakout`
 
 use clap::Parser;
 use iksph::SimulationView;
 use iksph::report::{Decorations, MapView, mode_colour, particle_map};
+use iksph::scene::PackingKind;
 use iksph::tunnel::{Breakout, Stage};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -33,12 +36,22 @@ struct Flags {
     /// σ_max/σ_c of each run, comma-separated.
     #[arg(long, value_delimiter = ',', default_values_t = [0.6, 0.8, 1.0])]
     ratios: Vec<f64>,
-    /// `square` (default), `hexagonal` or `jittered` (f = 0.2, seed 1). Neither of the others
-    /// holds the in-situ stress in this set-up (docs/rock-tests.md): the hexagonal packing's
-    /// staggered side faces do not suit the mirror-wall rollers, and on the jittered packing
-    /// plain SPH's divergence of the 64 MPa field breaks the rock before the excavation.
+    /// `square` (default), `hexagonal`, `jittered` or `relaxed` (`[specimen] packing`).
+    /// Neither hexagonal nor jittered holds the in-situ stress in this set-up
+    /// (docs/rock-tests.md): the hexagonal packing's staggered side faces do not suit the
+    /// mirror-wall rollers, and on the jittered packing plain SPH's divergence of the 64 MPa
+    /// field breaks the rock before the excavation.
     #[arg(long, default_value = "square")]
-    packing: String,
+    packing: PackingKind,
+    /// Largest jitter offset over Δx, with `--packing jittered` or `relaxed`.
+    #[arg(long, default_value_t = 0.2)]
+    jitter_fraction: f64,
+    /// Seed of the jitter, with `--packing jittered` or `relaxed`.
+    #[arg(long, default_value_t = 1)]
+    jitter_seed: u64,
+    /// Coulomb friction μ_r of the failed rock (`tunnel::Breakout::friction`; default none).
+    #[arg(long)]
+    residual_friction: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "out/tunnel_breakout")]
     out: PathBuf,
@@ -66,19 +79,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut worst = 0.0f64;
     for &ratio in &flags.ratios {
         let mut run = Breakout::granite(ratio, flags.radius_over_dx)?;
-        run.packing = match flags.packing.as_str() {
-            "square" => iksph::specimen::Packing::Square,
-            "hexagonal" => iksph::specimen::Packing::Hexagonal,
-            "jittered" => iksph::specimen::Packing::Jittered {
-                fraction: 0.2,
-                seed: 1,
-            },
-            other => {
-                return Err(
-                    format!("--packing: square, hexagonal or jittered, got {other:?}").into(),
-                );
-            }
-        };
+        run.packing = flags.packing.packing(
+            flags.jitter_fraction,
+            flags.jitter_seed,
+            iksph::paper::H_OVER_DX,
+        );
+        run.friction = flags
+            .residual_friction
+            .map(iksph::damage::ResidualFriction::new)
+            .transpose()?;
         let a = run.radius;
         let dx = a / run.radius_over_dx;
         let out = flags.out.clone();

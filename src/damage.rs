@@ -237,6 +237,62 @@ fn linear_dissipated(g: f64, modulus: f64, onset: f64, peak: f64, hb: f64) -> f6
     0.5 * onset * k - 0.5 * s * k0
 }
 
+/// Coulomb friction of failed material (issue 16): a failed particle in compression keeps a
+/// deviatoric stress up to a pressure-proportional bound instead of none,
+///
+/// ```text
+/// √J2(S) ≤ μ_r max(p, 0)        (p compression-positive, Pa; J2 = ½ S:S)
+/// ```
+///
+/// enforced by scaling S back onto the bound (a radial return, no flow rule), the form of the
+/// strength of fully damaged rock in impact codes, `Y_d = μ_d p` (Collins, Melosh & Ivanov,
+/// Meteorit. Planet. Sci. 39, 2004, 217–231, with μ_d ≈ 0.6 for fragmented rock). Without it
+/// ([`StressDegradation`](crate::coupling::StressDegradation)'s failed state, the bound 0) a
+/// crack in compression is a frictionless slip plane: an inclined crack lets the blocks on
+/// either side slide. Tension is unaffected (a failed particle carries none). A softening
+/// particle of a crack band carries at least the friction it would carry failed, so the carried
+/// shear does not jump when it fails: `S → max(1 − D, f) S` with `f` the factor below.
+/// Units: μ_r dimensionless.
+///
+/// ```
+/// use iksph::damage::ResidualFriction;
+/// use iksph::Stress;
+/// let f = ResidualFriction::new(0.6).unwrap();
+/// let s = Stress::new(2e6, -2e6, 0.0, 0.0); // √J2 = 2 MPa
+/// assert_eq!(f.factor(&s, 10e6), 1.0); // within the bound 6 MPa
+/// assert!((f.factor(&s, 1e6) - 0.3).abs() < 1e-15); // bound 0.6 MPa
+/// assert_eq!(f.factor(&s, -1e6), 0.0); // in tension: none
+/// ```
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResidualFriction {
+    coefficient: f64,
+}
+
+impl ResidualFriction {
+    /// Friction of coefficient μ_r = `coefficient` (finite and positive).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `residual_friction` when it is not finite and
+    /// positive.
+    pub fn new(coefficient: f64) -> Result<Self> {
+        Ok(Self {
+            coefficient: positive("residual_friction", coefficient)?,
+        })
+    }
+    /// μ_r.
+    pub fn coefficient(&self) -> f64 {
+        self.coefficient
+    }
+    /// The factor f ∈ \[0, 1\] that brings the deviatoric stress `s` within the bound at
+    /// pressure `pressure` \[Pa, compression-positive\]: `min(1, μ_r max(p, 0) / √J2)`.
+    #[inline]
+    pub fn factor(&self, s: &crate::math::Stress, pressure: f64) -> f64 {
+        let bound = self.coefficient * pressure.max(0.0);
+        let q = s.j2().sqrt();
+        if q <= bound { 1.0 } else { bound / q }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

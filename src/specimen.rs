@@ -106,12 +106,18 @@ pub enum Packing {
     /// background-pressure packing algorithms do (Colagrossi et al., Phys. Rev. E 85, 2012;
     /// Negi & Ramachandran, CMAME 2021): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i` until
     /// max |E_i| Δx ≤ 0.005 or 1 000 steps (a prototype of the same steps needed ≈ 40 at
-    /// f = 0.05; 200 did not suffice at f = 0.2). Interior: every node within 2h + Δx of it
-    /// is in the region and the box; the others (the specimen's skin,
-    /// where the support is cut off and E_i ≠ 0 at any packing) keep their jittered places,
-    /// so faces on the box stay lattice rows. The disorder stays (in a 50 × 100 Δx box the
-    /// mean offset from the lattice is 65 % of the jittered one's at f = 0.05 and 47 % at
-    /// f = 0.2, where it is 1.9× the f = 0.05 jitter's; tests/it/packing.rs); each offset is
+    /// f = 0.05; 200 did not suffice at f = 0.2). Within 2h + Δx of a box face that the
+    /// region fills (a rectangle's four faces; the bottom of a slope), the sum includes the
+    /// mirror images of the nodes across that face (across both at a corner): the ghosts a
+    /// mirror wall (platen, roller) there adds, so a uniform stress held by such walls exerts
+    /// no spurious force on the skin either (without them a jittered skin under the 64 MPa
+    /// in-situ field of `tunnel::Breakout` moves at E_kin/E_strain 2.4·10⁻² before the
+    /// excavation; with them 5·10⁻⁴, docs/rock-tests.md). The outermost rows and columns move
+    /// only along their face, as for [`Packing::Jittered`]. Nodes within 2h + Δx of a node
+    /// outside the region (a disc's rim, a polygon's slanted faces) keep their jittered
+    /// places. The disorder stays (in a 50 × 100 Δx box the
+    /// mean offset from the lattice is 59 % of the jittered one's at f = 0.05 and 42 % at
+    /// f = 0.2, where it is 1.7× the f = 0.05 jitter's; tests/it/packing.rs); each offset is
     /// kept within ±Δx/2 per axis, and each area is the Voronoi cell among the relaxed nodes.
     Relaxed {
         /// Largest offset along each axis before the relaxation, as a fraction of Δx.
@@ -330,9 +336,10 @@ impl Specimen {
                         let node = lo + Vector::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
                         // The node decides membership, so the particle count and area are the
                         // square lattice's; the offset then moves the particle.
+                        let is_in = inside(node);
                         grid.push(node + off);
-                        member.push(inside(node));
-                        if inside(node) {
+                        member.push(is_in);
+                        if is_in {
                             kept.push((i, j));
                         }
                     }
@@ -640,24 +647,38 @@ impl Specimen {
 }
 
 /// Relax the jittered `n.0 × n.1` row-major `grid` of nodes (lattice origin and spacing `lo`,
-/// `dx`; `member`: the node is in the region) toward a vanishing kernel-gradient sum at its
-/// interior nodes ([`Packing::Relaxed`]): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i`,
-/// `E_i = Σ_j Δx² ∇_i W_ij` over the member nodes, each offset from its lattice node clamped to
-/// ±Δx/2 per axis, until max |E_i| Δx ≤ 0.005 or 1 000 steps. Each step reads the previous
-/// positions only, so the result does not depend on the thread count.
+/// `dx`; `member`: the node is in the region) toward a vanishing kernel-gradient sum
+/// ([`Packing::Relaxed`]): Jacobi steps `x_i ← x_i − 0.1 Δx² E_i`, `E_i = Σ_j Δx² ∇_i W_ij`
+/// over the member nodes and, within `2h + Δx` of a box face that the region fills, over
+/// their mirror images across that face (the ghosts a mirror wall on it would add; across two
+/// faces at a corner), each offset from its lattice node clamped to ±Δx/2 per axis (and
+/// held at zero across a face for the outermost rows and columns), until max |E_i| Δx ≤ 0.005
+/// or 1 000 steps. Nodes within `2h + Δx` of a non-member node, or of a box face the region
+/// does not fill, keep their jittered places. Each step reads the previous positions only, so
+/// the result does not depend on the thread count.
 fn relax(grid: &mut [Vector], n: (usize, usize), member: &[bool], (lo, dx): (Vector, f64), h: f64) {
     use crate::kernel::{CubicSpline, Kernel};
     // Nodes that can lie within the support 2h: 2h plus two offsets of at most Δx/2.
     let reach = (2.0 * h / dx + 1.0).ceil() as usize;
     let window = |c: usize, len: usize| c.saturating_sub(reach)..(c + reach + 1).min(len);
-    // Interior: every node within `reach` rows and columns is in the box and the region.
+    // A face the region fills (every node of the outermost row or column is a member) is a
+    // face of the specimen: mirrored there. Faces: left, right, bottom, top.
+    let filled = [
+        (0..n.1).all(|j| member[j * n.0]),
+        (0..n.1).all(|j| member[j * n.0 + n.0 - 1]),
+        (0..n.0).all(|i| member[i]),
+        (0..n.0).all(|i| member[(n.1 - 1) * n.0 + i]),
+    ];
+    let planes = [lo.x, lo.x + n.0 as f64 * dx, lo.y, lo.y + n.1 as f64 * dx];
+    let near = |k: usize| {
+        let (i, j) = (k % n.0, k / n.0);
+        [i < reach, i + reach >= n.0, j < reach, j + reach >= n.1]
+    };
+    // Free: every node of the window is a member and every face within reach is filled.
     let free: Vec<usize> = (0..n.0 * n.1)
         .filter(|&k| {
             let (i, j) = (k % n.0, k / n.0);
-            i >= reach
-                && j >= reach
-                && i + reach < n.0
-                && j + reach < n.1
+            near(k).iter().zip(&filled).all(|(&nr, &f)| !nr || f)
                 && window(j, n.1).all(|jj| window(i, n.0).all(|ii| member[jj * n.0 + ii]))
         })
         .collect();
@@ -665,17 +686,56 @@ fn relax(grid: &mut [Vector], n: (usize, usize), member: &[bool], (lo, dx): (Vec
     let sum = |grid: &[Vector], k: usize| {
         let (i, j) = (k % n.0, k / n.0);
         let p = grid[k];
-        window(j, n.1)
-            .flat_map(|jj| window(i, n.0).map(move |ii| jj * n.0 + ii))
-            .filter(|&m| m != k)
-            .map(|m| {
-                let x = p - grid[m];
-                kernel.grad(x, x.length(), h) * v
-            })
-            .fold(Vector::ZERO, |a, b| a + b)
+        let close = near(k);
+        // The x (y) coordinate maps of the images: the identity, then one mirror per face
+        // within reach.
+        let xs = [
+            None,
+            close[0].then_some(planes[0]),
+            close[1].then_some(planes[1]),
+        ];
+        let ys = [
+            None,
+            close[2].then_some(planes[2]),
+            close[3].then_some(planes[3]),
+        ];
+        let mut e = Vector::ZERO;
+        for jj in window(j, n.1) {
+            for ii in window(i, n.0) {
+                let m = jj * n.0 + ii;
+                let q = grid[m];
+                for (a, mx) in xs.iter().enumerate() {
+                    for (b, my) in ys.iter().enumerate() {
+                        let image = (a == 0 || mx.is_some()) && (b == 0 || my.is_some());
+                        if !image || (a == 0 && b == 0 && m == k) {
+                            continue;
+                        }
+                        let g = Vector::new(
+                            mx.map_or(q.x, |f| 2.0 * f - q.x),
+                            my.map_or(q.y, |f| 2.0 * f - q.y),
+                        );
+                        let x = p - g;
+                        e += kernel.grad(x, x.length(), h) * v;
+                    }
+                }
+            }
+        }
+        e
+    };
+    // The outermost rows and columns stay on their lattice row (`Packing::Jittered`): they
+    // move, and are relaxed, only along their face.
+    let movable = |k: usize| {
+        let (i, j) = (k % n.0, k / n.0);
+        Vector::new(
+            if i == 0 || i + 1 == n.0 { 0.0 } else { 1.0 },
+            if j == 0 || j + 1 == n.1 { 0.0 } else { 1.0 },
+        )
     };
     for _ in 0..1000 {
-        let e: Vec<Vector> = free.par_iter().map(|&k| sum(grid, k)).collect();
+        let e: Vec<Vector> = free
+            .par_iter()
+            .map(|&k| sum(grid, k) * movable(k))
+            .collect();
         if e.iter().all(|g| g.length() * dx <= 0.005) {
             return;
         }

@@ -115,6 +115,9 @@ pub struct Breakout {
     /// How the block is filled (the default square lattice has lattice rows on its faces,
     /// which its mirror-wall rollers need).
     pub packing: crate::specimen::Packing,
+    /// Coulomb friction of the failed rock (`None`: failed particles carry no shear;
+    /// [`crate::damage::ResidualFriction`]).
+    pub friction: Option<crate::damage::ResidualFriction>,
 }
 
 /// When [`Breakout::run_with`] shows the state.
@@ -185,6 +188,7 @@ impl Breakout {
                     .with_shear(1e4, rock.shear_modulus())?,
             ),
             packing: crate::specimen::Packing::Square,
+            friction: None,
         })
     }
 
@@ -274,6 +278,9 @@ impl Breakout {
         }
         if let Some(band) = self.crack_band {
             b = b.crack_band(band);
+        }
+        if let Some(f) = self.friction {
+            b = b.residual_friction(f);
         }
         let mut sim = b.build()?;
         let failed = |s: &dyn SimulationView| {

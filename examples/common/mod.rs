@@ -23,7 +23,7 @@ pub struct Flags {
     pub coupling: Option<CouplingKind>,
     /// Particle packing: square (the scene's default), hexagonal, jittered or relaxed
     /// (`[specimen] packing`).
-    #[arg(long, value_parser = packing_kind)]
+    #[arg(long)]
     pub packing: Option<PackingKind>,
     /// Largest jitter offset over Δx, with `--packing jittered` or `relaxed` [default 0.2].
     #[arg(long)]
@@ -34,25 +34,15 @@ pub struct Flags {
     /// Three-point crack shielding (`[failure] shielding = true`).
     #[arg(long)]
     pub shielding: bool,
+    /// Coulomb friction μ_r of failed particles (`[failure] residual_friction`).
+    #[arg(long)]
+    pub residual_friction: Option<f64>,
     /// Output folder [default: out/<example>].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
-}
-
-/// `--packing`: the scene-file names of `[specimen] packing`.
-fn packing_kind(s: &str) -> Result<PackingKind, String> {
-    match s {
-        "square" => Ok(PackingKind::Square),
-        "hexagonal" => Ok(PackingKind::Hexagonal),
-        "jittered" => Ok(PackingKind::Jittered),
-        "relaxed" => Ok(PackingKind::Relaxed),
-        _ => Err(format!(
-            "{s:?} is not a packing: square, hexagonal, jittered or relaxed"
-        )),
-    }
 }
 
 /// The scene of example `name` with the flags applied, and its output folder.
@@ -79,6 +69,9 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     scene.specimen.jitter_fraction = flags.jitter_fraction.or(scene.specimen.jitter_fraction);
     scene.specimen.jitter_seed = flags.jitter_seed.or(scene.specimen.jitter_seed);
     scene.failure.shielding |= flags.shielding;
+    if flags.residual_friction.is_some() {
+        scene.failure.residual_friction = flags.residual_friction;
+    }
     let out = flags
         .out
         .clone()

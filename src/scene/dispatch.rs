@@ -118,6 +118,9 @@ where
     if let Some(w) = b.weibull {
         builder = builder.strength_heterogeneity(w);
     }
+    if let Some(f) = b.friction {
+        builder = builder.residual_friction(f);
+    }
     if let Some(c) = &b.confinement {
         builder = builder.confinement(c.clone());
     }

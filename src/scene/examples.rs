@@ -43,6 +43,7 @@ fn failure_of(s: &MohrCoulomb, band: Option<&CrackBand>) -> FailureSpec {
         fracture_energy_j_m2: band.map(CrackBand::fracture_energy),
         band_width_dx: band.map(CrackBand::band_width_over_dx),
         shear_fracture_energy_j_m2: band.and_then(CrackBand::shear_fracture_energy),
+        residual_friction: None,
         weibull_modulus: None,
         weibull_reference_area_m2: None,
         weibull_seed: None,

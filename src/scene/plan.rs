@@ -172,6 +172,11 @@ impl Built {
             (e.corrected_momentum, "corrected momentum"),
             (e.gravity.is_some(), "gravity"),
             (self.strength.is_some(), "Mohr–Coulomb failure"),
+            (self.crack_band.is_some(), "crack band"),
+            (self.nonlocal_failure, "nonlocal failure check"),
+            (self.crack_shielding, "crack shielding"),
+            (self.weibull.is_some(), "Weibull strengths"),
+            (self.friction.is_some(), "residual friction"),
             (!self.excavations.is_empty(), "excavation during the run"),
         ] {
             if on {

@@ -4,7 +4,6 @@
 use super::Scene;
 use super::checks::{Check, bad, non_negative, point, positive, required, unused};
 use super::memory::{BYTES_PER_PARTICLE, memory_estimate};
-use super::spec::PackingKind;
 use super::spec::Shape;
 use crate::math::Vector;
 use crate::specimen::{Packing, Specimen};
@@ -12,40 +11,23 @@ use crate::specimen::{Packing, Specimen};
 /// `[specimen] packing` (with its jitter fields) as the library's [`Packing`].
 fn packing(scene: &Scene) -> Check<Packing> {
     let sp = &scene.specimen;
-    let why = "only with packing = \"jittered\" or \"relaxed\"";
-    match sp.packing {
-        PackingKind::Square | PackingKind::Hexagonal => {
-            unused("specimen.jitter_fraction", &sp.jitter_fraction, why)?;
-            unused("specimen.jitter_seed", &sp.jitter_seed, why)?;
-            Ok(if sp.packing == PackingKind::Square {
-                Packing::Square
-            } else {
-                Packing::Hexagonal
-            })
-        }
-        PackingKind::Jittered | PackingKind::Relaxed => {
-            let fraction = non_negative(
-                "specimen.jitter_fraction",
-                sp.jitter_fraction.unwrap_or(0.2),
-            )?;
-            if fraction > 0.5 {
-                return bad(
-                    "specimen.jitter_fraction",
-                    format!("must lie in [0, 0.5], got {fraction}"),
-                );
-            }
-            let seed = sp.jitter_seed.unwrap_or(1);
-            Ok(if sp.packing == PackingKind::Jittered {
-                Packing::Jittered { fraction, seed }
-            } else {
-                Packing::Relaxed {
-                    fraction,
-                    seed,
-                    h_over_dx: sp.h_over_dx,
-                }
-            })
-        }
+    if !sp.packing.is_jittered() {
+        let why = "only with packing = \"jittered\" or \"relaxed\"";
+        unused("specimen.jitter_fraction", &sp.jitter_fraction, why)?;
+        unused("specimen.jitter_seed", &sp.jitter_seed, why)?;
     }
+    let fraction = non_negative(
+        "specimen.jitter_fraction",
+        sp.jitter_fraction.unwrap_or(0.2),
+    )?;
+    if fraction > 0.5 {
+        return bad(
+            "specimen.jitter_fraction",
+            format!("must lie in [0, 0.5], got {fraction}"),
+        );
+    }
+    let seed = sp.jitter_seed.unwrap_or(1);
+    Ok(sp.packing.packing(fraction, seed, sp.h_over_dx))
 }
 
 /// The specimen of `[specimen]` and its nominal size (width, height) or (D, D), filled with

@@ -3,6 +3,7 @@
 
 use crate::coupling::CouplingKind;
 use crate::loading::Curve;
+use crate::specimen::Packing;
 use serde::{Deserialize, Serialize};
 
 /// A scene as read from TOML. See the module docs and `docs/scenes.md`.
@@ -140,6 +141,61 @@ pub enum PackingKind {
     Relaxed,
 }
 
+impl PackingKind {
+    /// Every packing, in the order of the docs.
+    pub const ALL: [PackingKind; 4] = [
+        PackingKind::Square,
+        PackingKind::Hexagonal,
+        PackingKind::Jittered,
+        PackingKind::Relaxed,
+    ];
+
+    /// The scene-file name (`square`, `hexagonal`, `jittered`, `relaxed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            PackingKind::Square => "square",
+            PackingKind::Hexagonal => "hexagonal",
+            PackingKind::Jittered => "jittered",
+            PackingKind::Relaxed => "relaxed",
+        }
+    }
+
+    /// The library's packing of this kind. `fraction` (the largest offset over Δx) and `seed`
+    /// are the jitter's and `h_over_dx` the relaxation's smoothing length over Δx; each is
+    /// used only by the kinds that have it (they are checked where the packing fills a
+    /// region, `Specimen::filled`).
+    pub fn packing(self, fraction: f64, seed: u64, h_over_dx: f64) -> Packing {
+        match self {
+            PackingKind::Square => Packing::Square,
+            PackingKind::Hexagonal => Packing::Hexagonal,
+            PackingKind::Jittered => Packing::Jittered { fraction, seed },
+            PackingKind::Relaxed => Packing::Relaxed {
+                fraction,
+                seed,
+                h_over_dx,
+            },
+        }
+    }
+
+    /// Whether the kind takes the jitter's fraction and seed.
+    pub fn is_jittered(self) -> bool {
+        matches!(self, PackingKind::Jittered | PackingKind::Relaxed)
+    }
+}
+
+impl std::str::FromStr for PackingKind {
+    type Err = String;
+    /// The scene-file names.
+    fn from_str(s: &str) -> Result<Self, String> {
+        PackingKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                format!("{s:?} is not a packing: square, hexagonal, jittered or relaxed")
+            })
+    }
+}
+
 fn default_h_over_dx() -> f64 {
     1.2
 }
@@ -219,6 +275,12 @@ pub struct FailureSpec {
     /// needs a criterion).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub shielding: bool,
+    /// Coulomb friction coefficient μ_r of failed particles: in compression they keep a
+    /// deviatoric stress up to √J2 = μ_r p (`Builder::residual_friction`,
+    /// [`crate::damage::ResidualFriction`]; needs a criterion and `coupling =
+    /// "stress_degradation"`); absent: failed particles carry no shear.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_friction: Option<f64>,
     /// Fracture energy G_f \[J/m²\]: tensile failure softens over a crack band
     /// (`Builder::crack_band`, [`crate::damage`]); absent: tensile failure is instantaneous.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -104,6 +104,8 @@ pub struct Built {
     pub crack_band: Option<CrackBand>,
     /// Seeded Weibull strengths per particle.
     pub weibull: Option<crate::heterogeneity::Weibull>,
+    /// Coulomb friction of failed particles.
+    pub friction: Option<crate::damage::ResidualFriction>,
     /// The confining pressure, if any.
     pub confinement: Option<crate::confinement::Confinement>,
     /// The openings excavated during the run (their particles are still in `specimen`).
@@ -137,6 +139,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     let strength = strength(scene)?;
     let crack_band = crack_band(scene, &rock, strength.as_ref(), dx)?;
     let weibull = weibull(scene, strength.is_some(), dx)?;
+    let friction = friction(scene, strength.is_some())?;
     let (mut specimen, size) = super::shape::shape(scene, dx, memory)?;
     let (fissures, pdsm_marked) =
         super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
@@ -186,6 +189,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         crack_shielding: scene.failure.shielding,
         crack_band,
         weibull,
+        friction,
         confinement,
         excavations,
         excavated,
@@ -323,6 +327,35 @@ fn weibull(scene: &Scene, failure: bool, dx: f64) -> Check<Option<crate::heterog
     )
     .map_err(lib(field))?;
     Ok(Some(w))
+}
+
+/// The residual friction of `[failure] residual_friction` (needs a criterion and the
+/// `stress_degradation` coupling).
+fn friction(scene: &Scene, failure: bool) -> Check<Option<crate::damage::ResidualFriction>> {
+    let f = &scene.failure;
+    let Some(mu) = f.residual_friction else {
+        return Ok(None);
+    };
+    let field = "failure.residual_friction";
+    if !failure {
+        return bad(
+            field,
+            "needs a failure criterion (criterion = \"mohr_coulomb\")",
+        );
+    }
+    if f.coupling != CouplingKind::StressDegradation {
+        return bad(
+            field,
+            format!(
+                "needs coupling = \"stress_degradation\" (a masked pair carries nothing to \
+                 rub), got {:?}",
+                f.coupling.name()
+            ),
+        );
+    }
+    Ok(Some(
+        crate::damage::ResidualFriction::new(positive(field, mu)?).map_err(lib(field))?,
+    ))
 }
 
 /// The crack band of `[failure] fracture_energy_j_m2` (and `band_width_dx`), refused when it

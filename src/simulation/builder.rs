@@ -40,6 +40,7 @@ struct Options {
     nonlocal_failure: bool,
     crack_shielding: bool,
     crack_band: Option<CrackBand>,
+    friction: Option<crate::damage::ResidualFriction>,
     weibull: Option<crate::heterogeneity::Weibull>,
     domain: Option<(Vector, Vector)>,
     skin_over_h: f64,
@@ -72,6 +73,7 @@ impl Simulation {
                 nonlocal_failure: false,
                 crack_shielding: false,
                 crack_band: None,
+                friction: None,
                 weibull: None,
                 domain: None,
                 skin_over_h: 0.1,
@@ -252,6 +254,17 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
         self.options.crack_band = Some(band);
         self
     }
+    /// Residual friction of failed particles (issue 16, [`ResidualFriction`](crate::damage::ResidualFriction)):
+    /// a failed particle in compression keeps a deviatoric stress up to √J2 = μ_r p instead of
+    /// none, so a closed crack resists sliding. Needs a coupling that degrades
+    /// ([`StressDegradation`](crate::coupling::StressDegradation), the default; refused at
+    /// [`build`](Builder::build) otherwise) and a failure criterion (ignored by
+    /// [`NoFailure`](crate::failure::NoFailure)); costs a square root per failed or softening
+    /// particle where its stress is carried and checked. Off by default.
+    pub fn residual_friction(mut self, friction: crate::damage::ResidualFriction) -> Self {
+        self.options.friction = Some(friction);
+        self
+    }
     /// Strength heterogeneity (issue 16, [`crate::heterogeneity`]): each particle's failure
     /// check sees its stress divided by a seeded Weibull strength scale s_i (median 1 for a
     /// particle of the reference area), so its strengths are s_i times the material's. Needs a
@@ -338,6 +351,13 @@ where
         if flagged > 0 && !(C::MASKS || C::DEGRADES) {
             return Err(Error::FractureNeedsCoupling { count: flagged });
         }
+        if let (Some(f), false) = (o.friction, C::DEGRADES) {
+            return Err(Error::InvalidParameter {
+                name: "residual_friction",
+                value: f.coefficient(),
+                reason: "needs a coupling that degrades failed particles (StressDegradation)",
+            });
+        }
         // Failure arrays only where something can fail or has failed.
         let fracture = F::ACTIVE || flagged > 0 || !sp.cuts.is_empty();
         let confinement = match o.confinement {
@@ -395,6 +415,7 @@ where
             hourglass,
             hourglass_e,
             crack_band: if F::ACTIVE { o.crack_band } else { None },
+            friction: if F::ACTIVE { o.friction } else { None },
             domain,
             time: 0.0,
             step: 0,

@@ -20,7 +20,8 @@
 //! 7. **gradient pass** with v^{n+1/2} (the dummies' velocities from it): kernel correction B_i (optional), velocity gradient L_i,
 //!    continuity dρ_i/dt;
 //! 8. drift: ρ to t_{n+1}, S by the objective Jaumann update; `x^{n+1} = x^n + dt (v^{n+1/2} + XSPH)`; walls move;
-//! 9. failure pass (if the criterion is active): irreversible mode change;
+//! 9. failure pass (if the criterion is active): irreversible mode change; with residual friction
+//!    ([`Builder::residual_friction`]) the failed particles' S back onto √J2 ≤ μ_r p;
 //! 10. numerical-health check.
 //!
 //! This is the staggered (Störmer–Verlet) leapfrog: velocities live at half steps, positions,
@@ -147,6 +148,8 @@ pub struct Simulation<
     hourglass_e: Vec<f64>,
     /// Tensile failure softens over a crack band (`Builder::crack_band`).
     crack_band: Option<crate::damage::CrackBand>,
+    /// Failed particles keep Coulomb friction (`Builder::residual_friction`).
+    friction: Option<crate::damage::ResidualFriction>,
     domain: (Vector, Vector),
     time: f64,
     step: u64,

@@ -352,8 +352,20 @@ where
                 } else {
                     pressure
                 };
-                return (p, self.st.stress[i] * (1.0 - d));
+                let s = self.st.stress[i];
+                // With friction, at least the shear it would carry failed.
+                let keep = match self.friction {
+                    Some(f) => (1.0 - d).max(f.factor(&s, pressure)),
+                    None => 1.0 - d,
+                };
+                return (p, s * keep);
             }
+        }
+        if let (true, Some(f), true) = (C::DEGRADES, self.friction, mode.is_failed()) {
+            // The stored stress of a failed particle is returned onto the bound in the
+            // failure pass; the factor keeps the carried one within it between the two.
+            let s = self.st.stress[i];
+            return (pressure.max(0.0), s * f.factor(&s, pressure));
         }
         if C::DEGRADES {
             self.coupling.degrade(mode, pressure, self.st.stress[i])

@@ -444,6 +444,10 @@ where
                     s: &mut Stress,
                     band: Option<(&mut Softening, &mut f64)>| {
             if m.is_failed() {
+                // Friction: the failed particle's stress back onto its bound.
+                if let (true, Some(f)) = (C::DEGRADES, this.friction) {
+                    *s = *s * f.factor(s, this.pressure_now(i));
+                }
                 return;
             }
             let mat = &this.materials[this.de.material[i] as usize];
@@ -501,8 +505,12 @@ where
                 *m = new;
                 *ft = t;
                 if C::DEGRADES {
-                    // A degraded particle carries no deviatoric stress from now on.
-                    *s = Stress::ZERO;
+                    // A degraded particle carries no deviatoric stress from now on, or with
+                    // friction at most μ_r p.
+                    *s = match this.friction {
+                        Some(f) => *s * f.factor(s, this.pressure_now(i)),
+                        None => Stress::ZERO,
+                    };
                 }
             }
         };

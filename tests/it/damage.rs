@@ -173,3 +173,109 @@ fn scene_fracture_energy_builds_a_crack_band() {
     let e = iksph::scene::Scene::parse(&elastic, "band.toml").unwrap_err();
     assert_eq!(e.field, "failure.fracture_energy_j_m2", "{e}");
 }
+
+/// A 20 × 20 mm block in a compressive total stress with shear (p = 11.4 MPa, √J2 = 8.94 MPa),
+/// with a band of particles flagged failed by PDSM through its centre, after one step; with
+/// residual friction of coefficient `friction`.
+fn failed_band_in_compression(
+    friction: Option<f64>,
+) -> (
+    Simulation<CubicSpline, MieGruneisen, MohrCoulomb>,
+    Vec<usize>,
+) {
+    let dx = 1e-3;
+    let mut sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.02, 0.02), dx).unwrap();
+    let flaw = Fissure::centred(Vector::new(0.01, 0.01), 0.012, 30f64.to_radians()).unwrap();
+    sp.seed_fissures(&[flaw], &Pdsm::new(1.2e-3).with_action(PdsmAction::Flag))
+        .unwrap();
+    let failed: Vec<usize> = (0..sp.len())
+        .filter(|&i| sp.failure_modes()[i].is_failed())
+        .collect();
+    let sp = sp.with_stress(|_| Stress::new(-20e6, -10e6, 4e6, -4.2e6));
+    let rock = iksph::paper::paper_rock();
+    // Strong enough that nothing else fails in one step.
+    let strength = MohrCoulomb::new(100e6, 40f64.to_radians(), 50e6).unwrap();
+    let mut b = Simulation::builder(sp).material(Material::elastic(rock).with_failure(strength));
+    if let Some(mu) = friction {
+        b = b.residual_friction(ResidualFriction::new(mu).unwrap());
+    }
+    let mut sim = b.build().unwrap();
+    sim.run_steps(1).unwrap();
+    (sim, failed)
+}
+
+/// Residual friction (`Builder::residual_friction`): a failed particle in compression carries
+/// a deviatoric stress on the bound √J2 = μ_r p when its stress exceeds it (μ_r 0.6: 6.8
+/// against 8.9 MPa), its own stress below it (μ_r 2: 22.8 MPa), and none without friction.
+#[test]
+fn failed_particles_keep_friction_up_to_the_bound() {
+    let q = |s: Stress| s.j2().sqrt();
+    let (none, failed) = failed_band_in_compression(None);
+    assert!(failed.len() > 20, "{}", failed.len());
+    for &i in &failed {
+        let s = none.stress(i);
+        assert!(q(s) <= 1e-9 * s.mean().abs(), "particle {i}: √J2 {}", q(s));
+    }
+    let (low, _) = failed_band_in_compression(Some(0.6));
+    for &i in &failed {
+        let (s, p) = (low.stress(i), -low.stress(i).mean());
+        assert!(p > 11e6 && p < 12e6, "particle {i}: p {p}");
+        assert!(
+            (q(s) / (0.6 * p) - 1.0).abs() < 1e-9,
+            "particle {i}: √J2 {} p {p}",
+            q(s)
+        );
+        assert!(q(low.deviatoric_stresses()[i]) <= 0.6 * p * (1.0 + 1e-9));
+    }
+    let (high, _) = failed_band_in_compression(Some(2.0));
+    for &i in &failed {
+        let s = high.stress(i);
+        assert!(
+            (q(s) / 8.94e6 - 1.0).abs() < 0.01,
+            "particle {i}: √J2 {}",
+            q(s)
+        );
+    }
+}
+
+/// Residual friction needs a coupling that degrades: the pair mask is refused by the builder
+/// and by the scene, as are a scene without a criterion and a coefficient that is not positive.
+#[test]
+fn residual_friction_is_refused_where_it_cannot_act() {
+    let sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+    let e = Simulation::builder(sp)
+        .material(
+            Material::elastic(iksph::paper::paper_rock())
+                .with_failure(iksph::paper::paper_strength()),
+        )
+        .coupling(PairMask)
+        .residual_friction(ResidualFriction::new(0.6).unwrap())
+        .build()
+        .err()
+        .unwrap();
+    assert!(
+        matches!(
+            e,
+            iksph::Error::InvalidParameter {
+                name: "residual_friction",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(ResidualFriction::new(0.0).is_err());
+    let b = single_flaw_failure("residual_friction = 0.6\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(b.friction.unwrap().coefficient(), 0.6);
+    let base = single_flaw_failure("").unwrap().to_toml();
+    for coupling in [
+        "coupling = \"stress_degradation\"\nresidual_friction = -0.6\n",
+        "coupling = \"pair_mask\"\nresidual_friction = 0.6\n",
+    ] {
+        let text = base.replace("coupling = \"stress_degradation\"\n", coupling);
+        let e = iksph::scene::Scene::parse(&text, "friction.toml").unwrap_err();
+        assert_eq!(e.field, "failure.residual_friction", "{coupling}: {e}");
+    }
+}

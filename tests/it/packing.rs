@@ -128,33 +128,67 @@ fn jitter_is_seeded_and_bounded() {
     assert!(bad.unwrap_err().to_string().contains("jitter_fraction"));
 }
 
+/// `Σ_j Δx² ∇_i W_ij` at `p` over the `points` other than `p` (cubic spline, Δx = 1 mm,
+/// h = 1.2 Δx).
+fn gradient_sum(p: Vector, points: &[Vector]) -> Vector {
+    use iksph::kernel::{CubicSpline, Kernel};
+    let (dx, h) = (1e-3, 1.2e-3);
+    points
+        .iter()
+        .filter(|&&q| q != p && (p - q).length() < 2.0 * h)
+        .map(|&q| CubicSpline.grad(p - q, (p - q).length(), h) * (dx * dx))
+        .fold(Vector::ZERO, |a, b| a + b)
+}
+
 /// `|Σ_j Δx² ∇_i W_ij| Δx` (cubic spline, h = 1.2 Δx) of every particle of `s` at least
 /// `margin` from the box's faces.
 fn gradient_sums(s: &Specimen, margin: f64) -> Vec<f64> {
-    use iksph::kernel::{CubicSpline, Kernel};
-    let (dx, x) = (1e-3, s.positions());
-    let h = 1.2 * dx;
+    let x = s.positions();
     let inner =
         |p: &Vector| p.x > margin && p.x < 0.05 - margin && p.y > margin && p.y < 0.1 - margin;
     x.iter()
         .filter(|p| inner(p))
+        .map(|&p| gradient_sum(p, x).length() * 1e-3)
+        .collect()
+}
+
+/// The same sum for every particle of `s`, with the mirror images of all particles across
+/// the box's four faces and its four corners (the ghosts mirror walls on the faces would
+/// add), without the component across the face for the particles of the outermost rows and
+/// columns (which stay on their lattice row).
+fn mirrored_gradient_sums(s: &Specimen) -> Vec<f64> {
+    let (dx, x) = (1e-3, s.positions());
+    let (w, ht) = (0.05, 0.1);
+    let images: Vec<Vector> = x
+        .iter()
+        .flat_map(|&q| {
+            [q.x, -q.x, 2.0 * w - q.x].into_iter().flat_map(move |ix| {
+                [q.y, -q.y, 2.0 * ht - q.y]
+                    .into_iter()
+                    .map(move |iy| Vector::new(ix, iy))
+            })
+        })
+        .collect();
+    x.iter()
         .map(|&p| {
-            let g = x
-                .iter()
-                .filter(|&&q| q != p && (p - q).length() < 2.0 * h)
-                .map(|&q| CubicSpline.grad(p - q, (p - q).length(), h) * (dx * dx))
-                .fold(Vector::ZERO, |a, b| a + b);
-            g.length() * dx
+            let g = gradient_sum(p, &images);
+            let free = Vector::new(
+                if p.x < dx || p.x > w - dx { 0.0 } else { 1.0 },
+                if p.y < dx || p.y > ht - dx { 0.0 } else { 1.0 },
+            );
+            (g * free).length() * dx
         })
         .collect()
 }
 
 /// The relaxed packing (issue 16): its interior particles have a vanishing kernel-gradient
 /// sum (max |E_i| Δx ≤ 0.005, against ≈ 0.03 mean on the jittered lattice at f = 0.05 and
-/// ≈ 0.12 at f = 0.2), it stays disordered (its mean offset from the lattice 65 % of the
-/// jittered one's at f = 0.05 and 47 % at f = 0.2, asked: 40 %; at f = 0.2 1.9× the jittered
-/// f = 0.05 lattice's, asked: 1.5×, which has 90× its mean |E|), its skin keeps the jittered
-/// places, its offsets stay within Δx/2 and its Voronoi areas tile the box.
+/// ≈ 0.12 at f = 0.2), it stays disordered (its mean offset from the lattice 59 % of the
+/// jittered one's at f = 0.05 and 42 % at f = 0.2, asked: 40 %; at f = 0.2 1.7× the jittered
+/// f = 0.05 lattice's, asked: 1.5×, which has 90× its mean |E|), its skin is relaxed against
+/// the mirror images across the box's faces (the sum with them vanishes at every particle) and
+/// keeps its outermost rows on the lattice rows, its offsets stay within Δx/2 and its Voronoi
+/// areas tile the box.
 #[test]
 fn relaxed_packing_cancels_the_kernel_gradient_sum_inside() {
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
@@ -178,7 +212,7 @@ fn relaxed_packing_cancels_the_kernel_gradient_sum_inside() {
             h_over_dx: 1.2,
         });
         assert_eq!(rel.len(), jit.len());
-        // Relaxed: 4 rows (2h + Δx) inside; measured from 4.5 Δx to stay clear of the skin.
+        // Inside, without images: measured from 4.5 Δx (the skin is 2h + Δx, 4 rows).
         let (ej, er) = (gradient_sums(&jit, 4.5e-3), gradient_sums(&rel, 4.5e-3));
         let worst = er.iter().fold(0.0f64, |a, &b| a.max(b));
         let (mj, mr) = (mean_offset(&jit), mean_offset(&rel));
@@ -203,16 +237,30 @@ fn relaxed_packing_cancels_the_kernel_gradient_sum_inside() {
             .zip(sq.positions())
             .all(|(p, q)| (*p - *q).abs().max_element() <= 0.5e-3 + 1e-15);
         assert!(offsets_bounded);
-        // The skin (within 4 rows of a face) is where the jitter put it.
-        let skin = |p: &Vector| p.x < 4e-3 || p.x > 0.046 || p.y < 4e-3 || p.y > 0.096;
-        for ((p, q), l) in rel
-            .positions()
-            .iter()
-            .zip(jit.positions())
-            .zip(sq.positions())
-        {
-            if skin(l) {
-                assert_eq!(p, q);
+        // The skin (within 4 rows of a face) is relaxed against its mirror images: with
+        // them the sum vanishes at every particle, where on the jittered lattice it does not.
+        let (mj_all, mr_all) = (mirrored_gradient_sums(&jit), mirrored_gradient_sums(&rel));
+        let worst_all = mr_all.iter().fold(0.0f64, |a, &b| a.max(b));
+        println!(
+            "f = {fraction}: with mirror images, jittered mean {:.4}, relaxed max {worst_all:.5}",
+            mean(&mj_all)
+        );
+        assert!(
+            worst_all <= 0.005 + 1e-12,
+            "f {fraction}: relaxed max {worst_all}"
+        );
+        assert!(
+            mean(&mj_all) > 0.4 * fraction,
+            "f {fraction}: jittered {}",
+            mean(&mj_all)
+        );
+        // The outermost rows and columns stay lattice rows.
+        for (p, l) in rel.positions().iter().zip(sq.positions()) {
+            if l.y < 1e-3 || l.y > 0.099 {
+                assert_eq!(p.y, l.y);
+            }
+            if l.x < 1e-3 || l.x > 0.049 {
+                assert_eq!(p.x, l.x);
             }
         }
         let total: f64 = rel.areas().iter().sum();
@@ -277,6 +325,39 @@ fn scene_packing_builds_its_fill() {
     assert_eq!(e.field, "specimen.jitter_fraction");
     let e = single_flaw_with("packing = \"triangular\"\n").unwrap_err();
     assert!(e.field.contains("packing"), "{e}");
+}
+
+/// The command-line names of the packings (`PackingKind`'s `FromStr`, used by the examples'
+/// `--packing`) are the scene file's, and each builds the library packing it names.
+#[test]
+fn packing_names_are_the_scene_names() {
+    use iksph::scene::PackingKind;
+    for kind in PackingKind::ALL {
+        assert_eq!(kind.name().parse::<PackingKind>(), Ok(kind));
+        let scene = single_flaw_with(&format!("packing = \"{}\"\n", kind.name())).unwrap();
+        assert_eq!(scene.specimen.packing, kind);
+        let p = kind.packing(0.1, 3, 1.5);
+        let expected = match kind {
+            PackingKind::Square => Packing::Square,
+            PackingKind::Hexagonal => Packing::Hexagonal,
+            PackingKind::Jittered => Packing::Jittered {
+                fraction: 0.1,
+                seed: 3,
+            },
+            PackingKind::Relaxed => Packing::Relaxed {
+                fraction: 0.1,
+                seed: 3,
+                h_over_dx: 1.5,
+            },
+        };
+        assert_eq!(p, expected);
+        assert_eq!(
+            kind.is_jittered(),
+            matches!(kind, PackingKind::Jittered | PackingKind::Relaxed)
+        );
+    }
+    let e = "triangular".parse::<PackingKind>().unwrap_err();
+    assert!(e.contains("triangular") && e.contains("relaxed"), "{e}");
 }
 
 /// Run the single-flaw scene (or `name`) at `dx` with `packing`; with `nonlocal`, the nonlocal

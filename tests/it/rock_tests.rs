@@ -870,24 +870,30 @@ fn an_excavation_relaxed_or_delayed_ends_in_the_state_of_a_hole_cut_from_the_sta
     }
 }
 
+/// A breakout that starts in equilibrium (nothing fails while supported, E_kin/E_strain
+/// below 10⁻³ before the excavation) and fails first at the crown and invert (90° from σ_1:
+/// the first failures within 20° of them).
+fn starts_quiet_at_the_crown(o: &iksph::tunnel::BreakoutOutcome, what: &str) {
+    assert_eq!(o.failed_before, 0, "{what}: nothing fails while supported");
+    assert!(
+        o.kinetic_ratio_before < 1e-3,
+        "{what}: {:.2e}",
+        o.kinetic_ratio_before
+    );
+    assert!(
+        o.first_failure_angle_deg > 70.0,
+        "{what}: first failure at {:.1}°",
+        o.first_failure_angle_deg
+    );
+}
+
 #[test]
 fn a_tunnel_breakout_starts_where_the_hoop_stress_peaks() {
     use iksph::tunnel::Breakout;
     let mut support = Vec::new();
     for ratio in [0.6, 0.8] {
         let o = Breakout::granite(ratio, 10.0).unwrap().run().unwrap();
-        assert_eq!(o.failed_before, 0, "{ratio}: nothing fails while supported");
-        assert!(
-            o.kinetic_ratio_before < 1e-3,
-            "{ratio}: {:.2e}",
-            o.kinetic_ratio_before
-        );
-        // The crown and invert (90° from σ_1): the first failures within 20° of them.
-        assert!(
-            o.first_failure_angle_deg > 70.0,
-            "{ratio}: first failure at {:.1}°",
-            o.first_failure_angle_deg
-        );
+        starts_quiet_at_the_crown(&o, &ratio.to_string());
         assert!(
             o.share_in_notches > 0.9,
             "{ratio}: {:.2} of the failures in the notches",
@@ -902,6 +908,24 @@ fn a_tunnel_breakout_starts_where_the_hoop_stress_peaks() {
     }
     // A larger σ_max/σ_c fails earlier in the relaxation (at a larger remaining support).
     assert!(support[1] > support[0] + 0.1, "{support:?}");
+}
+
+/// The relaxed packing (f = 0.2, its skin relaxed against the rollers' mirror images) holds
+/// the 64 MPa in-situ field as the square lattice does (measured at a/Δx 10: E_kin/E_strain
+/// 6.4·10⁻⁴ before the excavation; the jittered packing 0.21, and the relaxed one with its skin
+/// unrelaxed 2.4·10⁻² at a/Δx 20), and its breakout starts at the crown and invert (76.1°).
+#[test]
+fn a_relaxed_block_holds_the_in_situ_stress() {
+    use iksph::tunnel::Breakout;
+    let mut run = Breakout::granite(0.8, 10.0).unwrap();
+    run.packing = iksph::specimen::Packing::Relaxed {
+        fraction: 0.2,
+        seed: 1,
+        h_over_dx: iksph::paper::H_OVER_DX,
+    };
+    let o = run.run().unwrap();
+    println!("{o:?}");
+    starts_quiet_at_the_crown(&o, "relaxed");
 }
 
 #[test]
