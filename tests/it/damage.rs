@@ -175,8 +175,8 @@ fn scene_fracture_energy_builds_a_crack_band() {
 }
 
 /// A 20 × 20 mm block in a compressive total stress with shear (p = 11.4 MPa, √J2 = 8.94 MPa),
-/// with a band of particles flagged failed by PDSM through its centre, after one step; with
-/// residual friction of coefficient `friction`.
+/// with a band of particles flagged failed by PDSM through its centre, built; with residual
+/// friction of coefficient `friction`.
 fn failed_band_in_compression(
     friction: Option<f64>,
 ) -> (
@@ -199,9 +199,7 @@ fn failed_band_in_compression(
     if let Some(mu) = friction {
         b = b.residual_friction(ResidualFriction::new(mu).unwrap());
     }
-    let mut sim = b.build().unwrap();
-    sim.run_steps(1).unwrap();
-    (sim, failed)
+    (b.build().unwrap(), failed)
 }
 
 /// Residual friction (`Builder::residual_friction`): a failed particle in compression carries
@@ -210,13 +208,18 @@ fn failed_band_in_compression(
 #[test]
 fn failed_particles_keep_friction_up_to_the_bound() {
     let q = |s: Stress| s.j2().sqrt();
-    let (none, failed) = failed_band_in_compression(None);
+    let stepped = |friction| {
+        let (mut sim, failed) = failed_band_in_compression(friction);
+        sim.run_steps(1).unwrap();
+        (sim, failed)
+    };
+    let (none, failed) = stepped(None);
     assert!(failed.len() > 20, "{}", failed.len());
     for &i in &failed {
         let s = none.stress(i);
         assert!(q(s) <= 1e-9 * s.mean().abs(), "particle {i}: √J2 {}", q(s));
     }
-    let (low, _) = failed_band_in_compression(Some(0.6));
+    let (low, _) = stepped(Some(0.6));
     for &i in &failed {
         let (s, p) = (low.stress(i), -low.stress(i).mean());
         assert!(p > 11e6 && p < 12e6, "particle {i}: p {p}");
@@ -227,7 +230,7 @@ fn failed_particles_keep_friction_up_to_the_bound() {
         );
         assert!(q(low.deviatoric_stresses()[i]) <= 0.6 * p * (1.0 + 1e-9));
     }
-    let (high, _) = failed_band_in_compression(Some(2.0));
+    let (high, _) = stepped(Some(2.0));
     for &i in &failed {
         let s = high.stress(i);
         assert!(
@@ -236,6 +239,37 @@ fn failed_particles_keep_friction_up_to_the_bound() {
             q(s)
         );
     }
+}
+
+/// Residual friction adds no state and no reduction: 300 steps of the block on 1 and 2 threads
+/// give the same bits, a run restored at step 150 ends with them too, and without friction
+/// they differ.
+#[test]
+fn residual_friction_is_thread_count_independent_and_restartable() {
+    let run = |threads: usize, friction: Option<f64>| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (mut sim, _) = failed_band_in_compression(friction);
+            sim.run_steps(300).unwrap();
+            sim.state_digest()
+        })
+    };
+    let one = run(1, Some(0.6));
+    assert_eq!(one, run(2, Some(0.6)));
+    assert_ne!(one, run(1, None));
+    let (mut a, _) = failed_band_in_compression(Some(0.6));
+    a.run_steps(150).unwrap();
+    let mut e = iksph::checkpoint::Encoder::default();
+    a.save_state(&mut e).unwrap();
+    let (mut b, _) = failed_band_in_compression(Some(0.6));
+    let mut d = iksph::checkpoint::Decoder::new(e.as_bytes());
+    b.restore_state(&mut d).unwrap();
+    d.finish().unwrap();
+    b.run_steps(150).unwrap();
+    assert_eq!(b.state_digest(), one);
 }
 
 /// Residual friction needs a coupling that degrades: the pair mask is refused by the builder
