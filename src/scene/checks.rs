@@ -83,6 +83,7 @@ fn field_of(name: &str) -> Option<&'static str> {
         "shear_fracture_energy" => "failure.shear_fracture_energy_j_m2",
         "weibull_modulus" => "failure.weibull_modulus",
         "weibull_reference_area" => "failure.weibull_reference_area_m2",
+        "residual_friction" => "failure.residual_friction",
         "viscosity_alpha" => "effects.viscosity.alpha",
         "viscosity_beta" => "effects.viscosity.beta",
         "artificial_stress_epsilon" => "effects.artificial_stress.epsilon",

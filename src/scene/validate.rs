@@ -353,8 +353,9 @@ fn friction(scene: &Scene, failure: bool) -> Check<Option<crate::damage::Residua
             ),
         );
     }
+    // ResidualFriction::new checks the value; `lib` names its field (checks::field_of).
     Ok(Some(
-        crate::damage::ResidualFriction::new(positive(field, mu)?).map_err(lib(field))?,
+        crate::damage::ResidualFriction::new(mu).map_err(lib(field))?,
     ))
 }
 

@@ -362,8 +362,9 @@ where
             }
         }
         if let (true, Some(f), true) = (C::DEGRADES, self.friction, mode.is_failed()) {
-            // The stored stress of a failed particle is returned onto the bound in the
-            // failure pass; the factor keeps the carried one within it between the two.
+            // The failure pass returns the stored stress of a failed particle onto the bound
+            // at the end of each step; the factor covers the first step, before any failure
+            // pass (particles flagged failed at set-up with an initial stress).
             let s = self.st.stress[i];
             return (pressure.max(0.0), s * f.factor(&s, pressure));
         }
