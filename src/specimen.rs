@@ -614,6 +614,26 @@ impl Specimen {
         self
     }
 
+    /// Assign material `id` to the particles whose position satisfies `inside` (a layer, a
+    /// seam, an inclusion); the others keep theirs. Returns how many it assigned.
+    ///
+    /// ```
+    /// use iksph::{Specimen, Vector};
+    /// let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+    /// let n = s.set_material_where(1, |x| x.y < 0.005); // the lower half
+    /// assert_eq!(n, 50);
+    /// ```
+    pub fn set_material_where(&mut self, id: u16, inside: impl Fn(Vector) -> bool) -> usize {
+        let mut n = 0;
+        for (m, &x) in self.material.iter_mut().zip(&self.position) {
+            if inside(x) {
+                *m = id;
+                n += 1;
+            }
+        }
+        n
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.position.len()

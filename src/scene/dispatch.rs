@@ -100,7 +100,7 @@ where
     let e = &b.effects;
     let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity, e.damping);
     let mut materials = vec![Material::new(b.eos, b.rock.shear_modulus(), f)?];
-    for (rock, eos, strength) in &b.regions {
+    for (rock, eos, strength, _) in &b.regions {
         materials.push(Material::new(*eos, rock.shear_modulus(), F::of(strength))?);
     }
     let mut builder = Simulation::builder(b.specimen.clone())
@@ -112,8 +112,8 @@ where
         .time_step(b.time_step)
         .gradient_correction(e.gradient_correction)
         .corrected_momentum(e.corrected_momentum);
-    if let Some(band) = b.crack_band {
-        builder = builder.crack_band(band);
+    if !b.crack_bands.is_empty() {
+        builder = builder.crack_bands(b.crack_bands.clone());
     }
     if let Some(w) = b.weibull {
         builder = builder.strength_heterogeneity(w);

@@ -423,6 +423,11 @@ pub struct RegionSpec {
     /// σ_t \[Pa\] (with a failure criterion).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tensile_strength_pa: Option<f64>,
+    /// G_f of the region's crack band \[J/m²\] (with a failure criterion; the scene's
+    /// `[failure] band_width_dx` and mode-II energy). Absent: the scene's
+    /// `fracture_energy_j_m2`, if any, with the region's own E and σ_t.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fracture_energy_j_m2: Option<f64>,
 }
 
 /// `[[openings]] shape`.

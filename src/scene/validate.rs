@@ -46,6 +46,10 @@ impl EquationOfState for SceneEos {
     }
 }
 
+/// A `[[regions]]` material: its elastic constants, equation of state, strength (when failure
+/// is on) and crack band (when the scene or the region gives a fracture energy).
+pub type RegionMaterial = (Elastic, SceneEos, Option<MohrCoulomb>, Option<CrackBand>);
+
 /// The effects a scene asks for, built and checked (absent: off).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneEffects {
@@ -92,16 +96,17 @@ pub struct Built {
     pub eos: SceneEos,
     /// Strength, when failure is on.
     pub strength: Option<MohrCoulomb>,
-    /// The `[[regions]]`' materials (material ids 1, 2, …): elastic constants, EOS, strength.
-    pub regions: Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>,
+    /// The `[[regions]]`' materials (material ids 1, 2, …).
+    pub regions: Vec<RegionMaterial>,
     /// The fracture coupling (used when failure is on).
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
     pub nonlocal_failure: bool,
     /// Three-point crack shielding.
     pub crack_shielding: bool,
-    /// Tensile failure softens over this crack band.
-    pub crack_band: Option<CrackBand>,
+    /// Tensile failure softens over these crack bands, one per material (the scene's, then
+    /// each region's; `None`: that material fails at once); empty without any band.
+    pub crack_bands: Vec<Option<CrackBand>>,
     /// Seeded Weibull strengths per particle.
     pub weibull: Option<crate::heterogeneity::Weibull>,
     /// Coulomb friction of failed particles.
@@ -164,7 +169,15 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
                 .map_err(|e| (field.clone(), e.to_string()))?;
         }
     }
-    let regions = regions(scene, &mut specimen, crack_band.as_ref(), &rock, dx)?;
+    let regions = regions(scene, &mut specimen, dx)?;
+    let crack_bands: Vec<Option<CrackBand>> = std::iter::once(crack_band)
+        .chain(regions.iter().map(|r| r.3))
+        .collect();
+    let crack_bands = if crack_bands.iter().all(Option::is_none) {
+        Vec::new()
+    } else {
+        crack_bands
+    };
     specimen.sort_spatially();
     let (excavations, excavated) = timed_openings(excavations, &specimen)?;
     let walls = walls(scene, &specimen, &rock, dx)?;
@@ -187,7 +200,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
         crack_shielding: scene.failure.shielding,
-        crack_band,
+        crack_bands,
         weibull,
         friction,
         confinement,
@@ -359,8 +372,8 @@ fn friction(scene: &Scene, failure: bool) -> Check<Option<crate::damage::Residua
     ))
 }
 
-/// The crack band of `[failure] fracture_energy_j_m2` (and `band_width_dx`), refused when it
-/// would snap back at the tensile strength and spacing.
+/// The scene material's crack band (`[failure] fracture_energy_j_m2`), if any. The band width
+/// and the mode-II energy without a fracture energy anywhere (here or in a region) are refused.
 fn crack_band(
     scene: &Scene,
     rock: &Elastic,
@@ -369,18 +382,40 @@ fn crack_band(
 ) -> Check<Option<CrackBand>> {
     let f = &scene.failure;
     let Some(g) = f.fracture_energy_j_m2 else {
-        for (field, v) in [
-            ("failure.band_width_dx", f.band_width_dx),
-            (
-                "failure.shear_fracture_energy_j_m2",
-                f.shear_fracture_energy_j_m2,
-            ),
-        ] {
-            unused(field, &v, "without failure.fracture_energy_j_m2")?;
+        if scene
+            .regions
+            .iter()
+            .all(|r| r.fracture_energy_j_m2.is_none())
+        {
+            for (field, v) in [
+                ("failure.band_width_dx", f.band_width_dx),
+                (
+                    "failure.shear_fracture_energy_j_m2",
+                    f.shear_fracture_energy_j_m2,
+                ),
+            ] {
+                unused(field, &v, "without failure.fracture_energy_j_m2")?;
+            }
         }
         return Ok(None);
     };
     let field = "failure.fracture_energy_j_m2";
+    band_of(scene, g, field, field, rock, strength, dx).map(Some)
+}
+
+/// The crack band of fracture energy `g` (given at `field`) of a material of constants `rock`
+/// and strength `strength`, with the scene's band width and mode-II energy; a band that would
+/// snap back is refused at `snap_field`.
+fn band_of(
+    scene: &Scene,
+    g: f64,
+    field: &str,
+    snap_field: &str,
+    rock: &Elastic,
+    strength: Option<&MohrCoulomb>,
+    dx: f64,
+) -> Check<CrackBand> {
+    let f = &scene.failure;
     let Some(strength) = strength else {
         return bad(
             field,
@@ -398,8 +433,8 @@ fn crack_band(
     )
     .map_err(lib(field))?;
     band.check_no_snap_back(strength.tensile_strength(), dx)
-        .map_err(lib(field))?;
-    let band = match f.shear_fracture_energy_j_m2 {
+        .map_err(|e| (snap_field.to_string(), e.to_string()))?;
+    Ok(match f.shear_fracture_energy_j_m2 {
         Some(g2) => band
             .with_shear(
                 positive("failure.shear_fracture_energy_j_m2", g2)?,
@@ -407,8 +442,7 @@ fn crack_band(
             )
             .map_err(lib("failure.shear_fracture_energy_j_m2"))?,
         None => band,
-    };
-    Ok(Some(band))
+    })
 }
 
 /// Platens first (bottom, top), then rollers.
@@ -467,13 +501,7 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
 
 /// The `[[regions]]`: each region's material and strength (the scene's with the region's
 /// values), and the particles inside it given its material id (k + 1; the last region wins).
-fn regions(
-    scene: &Scene,
-    specimen: &mut Specimen,
-    band: Option<&CrackBand>,
-    rock: &Elastic,
-    dx: f64,
-) -> Check<Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>> {
+fn regions(scene: &Scene, specimen: &mut Specimen, dx: f64) -> Check<Vec<RegionMaterial>> {
     let mut out = Vec::with_capacity(scene.regions.len());
     if scene.regions.len() >= u16::MAX as usize {
         return bad("regions", format!("at most {} regions", u16::MAX - 1));
@@ -511,16 +539,19 @@ fn regions(
             f.tensile_strength_pa = r.tensile_strength_pa.or(f.tensile_strength_pa);
             strength_of(&f).map_err(rename)?
         };
-        if let (Some(b), Some(s)) = (band, strength.as_ref()) {
-            if rk.youngs_modulus() != rock.youngs_modulus() {
-                return bad(
-                    format!("{field}.youngs_modulus_pa"),
-                    "a crack band (failure.fracture_energy_j_m2) holds one Young's modulus: regions may change the strength, not E",
-                );
+        // The region's own band (its G_f, or the scene's, with its own E and σ_t).
+        let band = match r
+            .fracture_energy_j_m2
+            .or(scene.failure.fracture_energy_j_m2)
+        {
+            // A band that would snap back with the region's own E and σ_t is refused at the
+            // region's G_f, the value to give (the message says the smallest that would do).
+            Some(g) => {
+                let at = format!("{field}.fracture_energy_j_m2");
+                Some(band_of(scene, g, &at, &at, &rk, strength.as_ref(), dx)?)
             }
-            b.check_no_snap_back(s.tensile_strength(), dx)
-                .map_err(|e| (format!("{field}.tensile_strength_pa"), e.to_string()))?;
-        }
+            None => None,
+        };
         let inside: Box<dyn Fn(Vector) -> bool> = match (&r.vertices_m, r.layer_y_m) {
             (Some(v), None) => {
                 let v: Vec<Vector> = v
@@ -551,18 +582,10 @@ fn regions(
                 );
             }
         };
-        let id = (k + 1) as u16;
-        let mut n = 0;
-        for (m, &x) in specimen.material.iter_mut().zip(&specimen.position) {
-            if inside(x) {
-                *m = id;
-                n += 1;
-            }
-        }
-        if n == 0 {
+        if specimen.set_material_where((k + 1) as u16, inside) == 0 {
             return bad(field, "holds no particle of the specimen");
         }
-        out.push((rk, eos, strength));
+        out.push((rk, eos, strength, band));
     }
     Ok(out)
 }

@@ -39,7 +39,7 @@ struct Options {
     corrected_momentum: bool,
     nonlocal_failure: bool,
     crack_shielding: bool,
-    crack_band: Option<CrackBand>,
+    crack_bands: Bands,
     friction: Option<crate::damage::ResidualFriction>,
     weibull: Option<crate::heterogeneity::Weibull>,
     domain: Option<(Vector, Vector)>,
@@ -48,6 +48,37 @@ struct Options {
     hourglass: f64,
     confinement: Option<crate::confinement::Confinement>,
     excavations: Vec<crate::opening::Excavation>,
+}
+
+/// The crack bands a builder was given ([`Builder::crack_band`], [`Builder::crack_bands`]).
+#[derive(Clone, Debug)]
+enum Bands {
+    None,
+    All(CrackBand),
+    PerMaterial(Vec<Option<CrackBand>>),
+}
+
+impl Bands {
+    /// One entry per material; empty when no material has a band.
+    fn per_material(self, materials: usize) -> Result<Vec<Option<CrackBand>>> {
+        let bands = match self {
+            Bands::None => Vec::new(),
+            Bands::All(b) => vec![Some(b); materials],
+            Bands::PerMaterial(v) if v.len() != materials => {
+                return Err(Error::InvalidParameter {
+                    name: "crack_bands",
+                    value: v.len() as f64,
+                    reason: "needs one entry (a band or None) per material",
+                });
+            }
+            Bands::PerMaterial(v) => v,
+        };
+        Ok(if bands.iter().all(Option::is_none) {
+            Vec::new()
+        } else {
+            bands
+        })
+    }
 }
 
 impl Simulation {
@@ -72,7 +103,7 @@ impl Simulation {
                 corrected_momentum: false,
                 nonlocal_failure: false,
                 crack_shielding: false,
-                crack_band: None,
+                crack_bands: Bands::None,
                 friction: None,
                 weibull: None,
                 domain: None,
@@ -250,8 +281,40 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// once, so a crack dissipates the fracture energy G_f per unit length whatever Δx. Needs a
     /// failure criterion (ignored by [`NoFailure`](crate::failure::NoFailure)); costs a damage
     /// and a softening record per particle and a branch in the particle pass. Off by default.
+    ///
+    /// The one band serves every material (its E is the material's Young's modulus: give
+    /// materials of another E their own band with [`crack_bands`](Builder::crack_bands)).
     pub fn crack_band(mut self, band: CrackBand) -> Self {
-        self.options.crack_band = Some(band);
+        self.options.crack_bands = Bands::All(band);
+        self
+    }
+    /// A crack band per material (issue 17: layers, seams and inclusions of their own fracture
+    /// energy): `bands[k]` softens the particles of material k, with its own G_f and E; `None`
+    /// lets that material fail at once. One entry per material, or
+    /// [`build`](Builder::build) refuses it (`InvalidParameter` named `crack_bands`). Replaces
+    /// a [`crack_band`](Builder::crack_band) given before, and is replaced by one given after.
+    ///
+    /// ```
+    /// use iksph::prelude::*;
+    /// let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+    /// s.set_material_where(1, |x| x.y < 0.005);
+    /// let rock = Elastic::new(2600.0, 17e9, 0.14).unwrap();
+    /// let mc = MohrCoulomb::new(5.95e6, 40f64.to_radians(), 2e6).unwrap();
+    /// let m = Material::elastic(rock).with_failure(mc);
+    /// let band = |g_f| Some(CrackBand::new(g_f, 17e9, 2.0).unwrap());
+    /// let sim = Simulation::builder(s.clone())
+    ///     .materials(vec![m.clone(), m.clone()])
+    ///     .crack_bands(vec![band(5.0), band(20.0)]) // a tougher lower half
+    ///     .build();
+    /// assert!(sim.is_ok());
+    /// let one = Simulation::builder(s)
+    ///     .materials(vec![m.clone(), m])
+    ///     .crack_bands(vec![band(5.0)]) // one band for two materials
+    ///     .build();
+    /// assert!(one.err().unwrap().to_string().contains("crack_bands"));
+    /// ```
+    pub fn crack_bands(mut self, bands: Vec<Option<CrackBand>>) -> Self {
+        self.options.crack_bands = Bands::PerMaterial(bands);
         self
     }
     /// Residual friction of failed particles (issue 16, [`ResidualFriction`](crate::damage::ResidualFriction)):
@@ -324,6 +387,7 @@ where
             options: o,
         } = self;
         check_specimen(&sp, materials.len())?;
+        let materials_len = materials.len();
         in_range(
             "smoothing_ratio",
             o.h_over_dx,
@@ -414,7 +478,11 @@ where
             nonlocal_failure: o.nonlocal_failure,
             hourglass,
             hourglass_e,
-            crack_band: if F::ACTIVE { o.crack_band } else { None },
+            crack_bands: if F::ACTIVE {
+                o.crack_bands.per_material(materials_len)?
+            } else {
+                Vec::new()
+            },
             friction: if F::ACTIVE { o.friction } else { None },
             domain,
             time: 0.0,
@@ -451,7 +519,7 @@ where
                 w.scales(&sp.area)
             };
         }
-        if sim.crack_band.is_some() {
+        if !sim.crack_bands.is_empty() {
             let n = sim.fr.mode.len();
             sim.fr.softening = vec![crate::damage::Softening::default(); n];
             sim.fr.damage = sim

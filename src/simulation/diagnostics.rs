@@ -200,14 +200,14 @@ where
     /// and V_i = m_i/ρ_i; divided by a crack length it is the energy per unit crack area to set
     /// against G_f. 0 without a crack band.
     pub fn fracture_dissipation(&self) -> f64 {
-        let Some(cb) = self.crack_band.as_ref() else {
-            return 0.0;
-        };
         self.fr
             .softening
             .iter()
             .enumerate()
-            .map(|(i, s)| self.de.mass[i] / self.st.density[i] * cb.dissipated_of(s, self.dx))
+            .filter_map(|(i, s)| {
+                let cb = self.band_of(i)?;
+                Some(self.de.mass[i] / self.st.density[i] * cb.dissipated_of(s, self.dx))
+            })
             .sum()
     }
     /// Mark particle i as failed in `mode` now (e.g. a hand-made pre-existing crack); ignored

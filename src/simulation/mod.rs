@@ -146,8 +146,9 @@ pub struct Simulation<
     hourglass: f64,
     /// α E per material \[Pa\] (the hourglass stiffness).
     hourglass_e: Vec<f64>,
-    /// Tensile failure softens over a crack band (`Builder::crack_band`).
-    crack_band: Option<crate::damage::CrackBand>,
+    /// Tensile failure softens over a crack band, one per material (`Builder::crack_band`,
+    /// `Builder::crack_bands`; `None`: that material fails at once); empty without any band.
+    crack_bands: Vec<Option<crate::damage::CrackBand>>,
     /// Failed particles keep Coulomb friction (`Builder::residual_friction`).
     friction: Option<crate::damage::ResidualFriction>,
     domain: (Vector, Vector),

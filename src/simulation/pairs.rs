@@ -333,6 +333,12 @@ where
         }
     }
 
+    /// The crack band of particle i's material (`Builder::crack_bands`), if it has one.
+    #[inline]
+    pub(super) fn band_of(&self, i: usize) -> Option<&crate::damage::CrackBand> {
+        self.crack_bands.get(self.de.material[i] as usize)?.as_ref()
+    }
+
     /// Pressure and deviatoric stress particle i carries into the pair sums (degraded by the
     /// fracture coupling when it has failed).
     ///
@@ -344,7 +350,7 @@ where
             return (pressure, self.st.stress[i]);
         }
         let mode = self.fr.mode[i];
-        if self.crack_band.is_some() && !mode.is_failed() {
+        if !self.crack_bands.is_empty() && !mode.is_failed() {
             let d = self.fr.damage[i];
             if d > 0.0 {
                 let p = if pressure < 0.0 {

@@ -469,34 +469,37 @@ where
                 time: t,
             };
             let mut new = mat.failure.check(&input, h);
-            if let (Some((sf, d)), Some(cb)) = (band, this.crack_band.as_ref()) {
-                // Tension softens over the band; shear too with a mode-II energy, else it
-                // fails at once. A softening particle that the criterion reports in the other
-                // mode fails at once in that mode; so does one whose measure at the onset is
-                // not positive (a custom criterion's verdict with nothing to soften from).
-                let tau = 0.5 * (principal.major - principal.minor);
-                if sf.onset == 0.0 {
-                    if new == FailureMode::Tensile && principal.major > 0.0 {
-                        sf.onset = principal.major;
-                    } else if new == FailureMode::Shear
-                        && tau > 0.0
-                        && cb.shear_fracture_energy().is_some()
-                    {
-                        sf.onset = tau;
-                        sf.shear = true;
+            if let Some((sf, d)) = band {
+                if let Some(cb) = this.band_of(i) {
+                    // Tension softens over the band; shear too with a mode-II energy, else it
+                    // fails at once. A softening particle that the criterion reports in the other
+                    // mode fails at once in that mode; so does one whose measure at the onset is
+                    // not positive (a custom criterion's verdict with nothing to soften from).
+                    let tau = 0.5 * (principal.major - principal.minor);
+                    if sf.onset == 0.0 {
+                        if new == FailureMode::Tensile && principal.major > 0.0 {
+                            sf.onset = principal.major;
+                        } else if new == FailureMode::Shear
+                            && tau > 0.0
+                            && cb.shear_fracture_energy().is_some()
+                        {
+                            sf.onset = tau;
+                            sf.shear = true;
+                        }
+                    }
+                    let (own, other) = if sf.shear {
+                        (FailureMode::Shear, FailureMode::Tensile)
+                    } else {
+                        (FailureMode::Tensile, FailureMode::Shear)
+                    };
+                    if sf.onset > 0.0 && new != other {
+                        let measure = if sf.shear { tau } else { principal.major };
+                        sf.peak = sf.peak.max(measure).max(sf.onset);
+                        *d = cb.damage_of(sf, this.dx);
+                        new = if *d >= 1.0 { own } else { FailureMode::Intact };
                     }
                 }
-                let (own, other) = if sf.shear {
-                    (FailureMode::Shear, FailureMode::Tensile)
-                } else {
-                    (FailureMode::Tensile, FailureMode::Shear)
-                };
-                if sf.onset > 0.0 && new != other {
-                    let measure = if sf.shear { tau } else { principal.major };
-                    sf.peak = sf.peak.max(measure).max(sf.onset);
-                    *d = cb.damage_of(sf, this.dx);
-                    new = if *d >= 1.0 { own } else { FailureMode::Intact };
-                }
+                // Failed, softening or not (a material without a band fails at once).
                 if new.is_failed() {
                     *d = 1.0;
                 }
@@ -521,7 +524,7 @@ where
             .zip(hist.par_iter_mut())
             .zip(stress.par_iter_mut())
             .enumerate();
-        if this.crack_band.is_some() {
+        if !this.crack_bands.is_empty() {
             rows.zip(soft.par_iter_mut().zip(damage.par_iter_mut()))
                 .for_each(|((i, (((m, ft), h), s)), (sf, d))| each(i, m, ft, h, s, Some((sf, d))));
         } else {

@@ -75,6 +75,102 @@ fn without_a_band_failure_is_instantaneous() {
     assert!(r.failed > 0 && r.sigma_mid.abs() < 0.02 * 2e6);
 }
 
+/// The notched bar of `accuracy::NotchedBar` at Δx 1 mm, with the 6 mm strip around its
+/// ligament made material 1 (the same rock), pulled apart under `bands` (one per material) or,
+/// with `one`, the single band of `Builder::crack_band`: (energy per unit ligament [J/m²], mean
+/// σ_xx across the ligament [Pa], state digest).
+fn two_material_bar(bands: Vec<Option<CrackBand>>, one: Option<CrackBand>) -> (f64, f64, u64) {
+    use iksph::accuracy::grips;
+    let (l, w, dx, notch) = (
+        NotchedBar::LENGTH,
+        NotchedBar::HEIGHT,
+        1e-3,
+        NotchedBar::NOTCH,
+    );
+    let mut s = Specimen::rectangle(Vector::ZERO, Vector::new(l, w), dx).unwrap();
+    let cut = Fissure::new(Vector::new(0.5 * l, -0.001), Vector::new(0.5 * l, notch)).unwrap();
+    s.seed_fissures(&[cut], &Pdsm::new(dx).with_action(PdsmAction::Cut))
+        .unwrap();
+    let strip = s.set_material_where(1, |x| (x.x - 0.5 * l).abs() < 3e-3);
+    assert_eq!(strip, 60);
+    let m =
+        Material::elastic(iksph::paper::paper_rock()).with_failure(iksph::paper::paper_strength());
+    let b = Simulation::builder(s)
+        .materials(vec![m.clone(), m])
+        .effects((grips(l, 0.05), ArtificialViscosity::new(0.3, 0.3).unwrap()));
+    let b = match one {
+        Some(band) => b.crack_band(band),
+        None => b.crack_bands(bands),
+    };
+    let mut sim = b.build().unwrap();
+    sim.run_until(20e-6 / 0.05).unwrap();
+    let mid: Vec<usize> = (0..sim.len())
+        .filter(|&i| (sim.initial_positions()[i].x - 0.5 * l).abs() < 2.0 * dx)
+        .collect();
+    let sigma = mid.iter().map(|&i| sim.stress(i).xx).sum::<f64>() / mid.len() as f64;
+    (
+        sim.fracture_dissipation() / (w - notch),
+        sigma,
+        sim.state_digest(),
+    )
+}
+
+/// A crack band per material (`Builder::crack_bands`, issue 17): the bar's ligament lies in a
+/// strip of material 1. The same band on both materials is the single band bit for bit; a
+/// strip four times as tough dissipates four times the energy per unit ligament; a strip without
+/// a band fails at once and dissipates nothing, while the bar separates in every case; and a
+/// list that is not one entry per material is refused by name.
+#[test]
+fn a_crack_band_per_material_dissipates_each_materials_g_f() {
+    let g_f = 5.0;
+    let (e_one, _, d_one) = two_material_bar(Vec::new(), Some(band(g_f)));
+    let (e_same, s_same, d_same) = two_material_bar(vec![Some(band(g_f)), Some(band(g_f))], None);
+    assert_eq!(
+        d_same, d_one,
+        "the same band per material is the single band"
+    );
+    assert_eq!(e_same, e_one);
+    assert!(
+        (e_same / g_f - 1.0).abs() < 0.2,
+        "{e_same} J/m² against {g_f}"
+    );
+    let (e_tough, s_tough, _) =
+        two_material_bar(vec![Some(band(g_f)), Some(band(4.0 * g_f))], None);
+    assert!(
+        (e_tough / e_same / 4.0 - 1.0).abs() < 0.1,
+        "a strip of 4 G_f: {e_tough} against {e_same} J/m²"
+    );
+    let (e_brittle, s_brittle, _) = two_material_bar(vec![Some(band(g_f)), None], None);
+    assert!(
+        e_brittle < 0.05 * e_same,
+        "a strip without a band: {e_brittle} J/m²"
+    );
+    // Separated: the ligament carries no tension (the tough strip lets go later, with more
+    // elastic energy stored, and its halves still ring in compression, σ_mid ≈ −0.2 MPa).
+    for (case, s) in [("same", s_same), ("tough", s_tough), ("brittle", s_brittle)] {
+        assert!(s < 0.02 * 2e6, "{case}: separated, σ_mid = {s:e}");
+    }
+    let s = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+    let m =
+        Material::elastic(iksph::paper::paper_rock()).with_failure(iksph::paper::paper_strength());
+    let e = Simulation::builder(s)
+        .materials(vec![m.clone(), m])
+        .crack_bands(vec![Some(band(g_f))])
+        .build()
+        .err()
+        .expect("one band for two materials is refused");
+    assert!(
+        matches!(
+            e,
+            iksph::Error::InvalidParameter {
+                name: "crack_bands",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
 /// The softening pass gives the same bits on one and on two threads (the bar at 0.5 mm holds
 /// 1 600 particles, enough to split the passes).
 #[test]
@@ -106,7 +202,7 @@ fn scene_fracture_energy_builds_a_crack_band() {
         .unwrap()
         .build()
         .unwrap();
-    let band = b.crack_band.unwrap();
+    let band = b.crack_bands[0].unwrap();
     assert_eq!(band.fracture_energy(), 5.0);
     assert_eq!(band.band_width_over_dx(), 2.0);
     assert_eq!(band.youngs_modulus(), 17e9);
@@ -114,14 +210,14 @@ fn scene_fracture_energy_builds_a_crack_band() {
         .unwrap()
         .build()
         .unwrap();
-    assert_eq!(b.crack_band.unwrap().band_width_over_dx(), 1.5);
+    assert_eq!(b.crack_bands[0].unwrap().band_width_over_dx(), 1.5);
     assert!(
         single_flaw_failure("")
             .unwrap()
             .build()
             .unwrap()
-            .crack_band
-            .is_none()
+            .crack_bands
+            .is_empty()
     );
     // The paper's specimens carry the paper's band (iksph::paper::paper_crack_band); the slope none.
     let paper = iksph::scene::Scene::example("single_flaw").unwrap();
@@ -160,7 +256,10 @@ fn scene_fracture_energy_builds_a_crack_band() {
         .unwrap()
         .build()
         .unwrap();
-    assert_eq!(b.crack_band.unwrap().shear_fracture_energy(), Some(30.0));
+    assert_eq!(
+        b.crack_bands[0].unwrap().shear_fracture_energy(),
+        Some(30.0)
+    );
     let e = single_flaw_failure("shear_fracture_energy_j_m2 = 30.0\n").unwrap_err();
     assert_eq!(e.field, "failure.shear_fracture_energy_j_m2", "{e}");
     let e = single_flaw_failure("fracture_energy_j_m2 = 5.0\nshear_fracture_energy_j_m2 = 0.0\n")

@@ -461,6 +461,12 @@ fn scene_openings_and_damping_are_checked_by_name() {
             .to_string()
             .contains("effects.damping_per_s")
     );
+    // `iksph check` says when the run is damped (a damped run is not a dynamic one).
+    let listed = |s: &Scene| s.plan().unwrap().effects.contains(&"velocity damping");
+    s.effects.damping_per_s = Some(1e4);
+    assert!(listed(&s));
+    s.effects.damping_per_s = None;
+    assert!(!listed(&s));
 }
 
 #[test]
@@ -614,13 +620,43 @@ fn region_fields_are_checked_by_name() {
         ..Default::default()
     });
     assert!(e.contains("regions[0].friction_angle_deg"), "{e}");
-    let e = err(RegionSpec {
+    // A softer region has its own crack band, with its own E: the scene's G_f of 5 J/m² would
+    // snap back there (σ_t² h_b / (2E) = 4e12 · 5e-3 / 2e9 = 10 J/m² at Δx 2.5 mm), so it is
+    // refused at the region's G_f, which then builds.
+    let soft = RegionSpec {
         layer_y_m: layer,
         youngs_modulus_pa: Some(1e9),
         ..Default::default()
-    });
+    };
+    let e = err(soft.clone());
     assert!(
-        e.contains("regions[0].youngs_modulus_pa") && e.contains("crack band"),
+        e.contains("regions[0].fracture_energy_j_m2") && e.contains("snap back"),
+        "{e}"
+    );
+    let mut s = base.clone();
+    s.regions = vec![RegionSpec {
+        fracture_energy_j_m2: Some(50.0),
+        ..soft.clone()
+    }];
+    let bands = s.build().unwrap().crack_bands;
+    assert_eq!(bands.len(), 2);
+    let (rock, seam) = (bands[0].unwrap(), bands[1].unwrap());
+    assert_eq!((rock.fracture_energy(), rock.youngs_modulus()), (5.0, 17e9));
+    assert_eq!((seam.fracture_energy(), seam.youngs_modulus()), (50.0, 1e9));
+    assert!(
+        s.plan().unwrap().effects.contains(&"crack band"),
+        "a region's band is listed"
+    );
+    // Without a failure criterion a region's G_f has nothing to soften.
+    let mut s = Scene::example("elastic_compression").unwrap();
+    s.regions = vec![RegionSpec {
+        layer_y_m: Some([0.0, 0.01]),
+        fracture_energy_j_m2: Some(5.0),
+        ..Default::default()
+    }];
+    let e = s.build().unwrap_err().to_string();
+    assert!(
+        e.contains("regions[0].fracture_energy_j_m2") && e.contains("criterion"),
         "{e}"
     );
     let e = err(RegionSpec {
