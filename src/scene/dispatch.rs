@@ -100,7 +100,7 @@ where
     let e = &b.effects;
     let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity, e.damping);
     let mut materials = vec![Material::new(b.eos, b.rock.shear_modulus(), f)?];
-    for (rock, eos, strength, _) in &b.regions {
+    for (rock, eos, strength) in &b.regions {
         materials.push(Material::new(*eos, rock.shear_modulus(), F::of(strength))?);
     }
     let mut builder = Simulation::builder(b.specimen.clone())

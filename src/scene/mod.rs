@@ -72,7 +72,7 @@ pub use run::{
     CHECKPOINT_FILE, Pause, Progress, RunError, RunOptions, RunOutcome, restore_checkpoint, run,
 };
 pub use spec::*;
-pub use validate::{Built, RegionMaterial, SceneEffects, SceneEos};
+pub use validate::{Built, SceneEffects, SceneEos};
 
 use crate::simulation::SimulationView;
 

@@ -46,10 +46,6 @@ impl EquationOfState for SceneEos {
     }
 }
 
-/// A `[[regions]]` material: its elastic constants, equation of state, strength (when failure
-/// is on) and crack band (when the scene or the region gives a fracture energy).
-pub type RegionMaterial = (Elastic, SceneEos, Option<MohrCoulomb>, Option<CrackBand>);
-
 /// The effects a scene asks for, built and checked (absent: off).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneEffects {
@@ -96,8 +92,9 @@ pub struct Built {
     pub eos: SceneEos,
     /// Strength, when failure is on.
     pub strength: Option<MohrCoulomb>,
-    /// The `[[regions]]`' materials (material ids 1, 2, …).
-    pub regions: Vec<RegionMaterial>,
+    /// The `[[regions]]`' materials (material ids 1, 2, …): elastic constants, EOS, strength
+    /// (their crack bands are in `crack_bands`).
+    pub regions: Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>,
     /// The fracture coupling (used when failure is on).
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
@@ -169,10 +166,10 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
                 .map_err(|e| (field.clone(), e.to_string()))?;
         }
     }
-    let regions = regions(scene, &mut specimen, dx)?;
-    let crack_bands: Vec<Option<CrackBand>> = std::iter::once(crack_band)
-        .chain(regions.iter().map(|r| r.3))
-        .collect();
+    let (regions, region_bands): (Vec<_>, Vec<_>) =
+        regions(scene, &mut specimen, dx)?.into_iter().unzip();
+    let crack_bands: Vec<Option<CrackBand>> =
+        std::iter::once(crack_band).chain(region_bands).collect();
     let crack_bands = if crack_bands.iter().all(Option::is_none) {
         Vec::new()
     } else {
@@ -400,17 +397,16 @@ fn crack_band(
         return Ok(None);
     };
     let field = "failure.fracture_energy_j_m2";
-    band_of(scene, g, field, field, rock, strength, dx).map(Some)
+    band_of(scene, g, field, rock, strength, dx).map(Some)
 }
 
 /// The crack band of fracture energy `g` (given at `field`) of a material of constants `rock`
 /// and strength `strength`, with the scene's band width and mode-II energy; a band that would
-/// snap back is refused at `snap_field`.
+/// snap back is refused at `field` (the value to raise).
 fn band_of(
     scene: &Scene,
     g: f64,
     field: &str,
-    snap_field: &str,
     rock: &Elastic,
     strength: Option<&MohrCoulomb>,
     dx: f64,
@@ -433,7 +429,7 @@ fn band_of(
     )
     .map_err(lib(field))?;
     band.check_no_snap_back(strength.tensile_strength(), dx)
-        .map_err(|e| (snap_field.to_string(), e.to_string()))?;
+        .map_err(|e| (field.to_string(), e.to_string()))?;
     Ok(match f.shear_fracture_energy_j_m2 {
         Some(g2) => band
             .with_shear(
@@ -499,9 +495,17 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
     Ok(walls)
 }
 
+/// A `[[regions]]` material: elastic constants, EOS, strength.
+type RegionMaterial = (Elastic, SceneEos, Option<MohrCoulomb>);
+
 /// The `[[regions]]`: each region's material and strength (the scene's with the region's
-/// values), and the particles inside it given its material id (k + 1; the last region wins).
-fn regions(scene: &Scene, specimen: &mut Specimen, dx: f64) -> Check<Vec<RegionMaterial>> {
+/// values) and crack band, and the particles inside it given its material id (k + 1; the last
+/// region wins).
+fn regions(
+    scene: &Scene,
+    specimen: &mut Specimen,
+    dx: f64,
+) -> Check<Vec<(RegionMaterial, Option<CrackBand>)>> {
     let mut out = Vec::with_capacity(scene.regions.len());
     if scene.regions.len() >= u16::MAX as usize {
         return bad("regions", format!("at most {} regions", u16::MAX - 1));
@@ -548,7 +552,7 @@ fn regions(scene: &Scene, specimen: &mut Specimen, dx: f64) -> Check<Vec<RegionM
             // region's G_f, the value to give (the message says the smallest that would do).
             Some(g) => {
                 let at = format!("{field}.fracture_energy_j_m2");
-                Some(band_of(scene, g, &at, &at, &rk, strength.as_ref(), dx)?)
+                Some(band_of(scene, g, &at, &rk, strength.as_ref(), dx)?)
             }
             None => None,
         };
@@ -585,7 +589,7 @@ fn regions(scene: &Scene, specimen: &mut Specimen, dx: f64) -> Check<Vec<RegionM
         if specimen.set_material_where((k + 1) as u16, inside) == 0 {
             return bad(field, "holds no particle of the specimen");
         }
-        out.push((rk, eos, strength, band));
+        out.push(((rk, eos, strength), band));
     }
     Ok(out)
 }
