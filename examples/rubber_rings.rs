@@ -17,6 +17,9 @@
 //! What the flags cost and buy: `--dx 1e-3` is ≈ 8× faster (there, with artificial stress, the
 //! rings run to 120 µs with the closest pair at 0.50 Δx; without, the monitor stops at 55 µs).
 //!
+//! The same rings as a scene, with artificial stress and without the energy equation and the
+//! clumping monitor: `iksph new rubber_rings` (`scenes/rubber_rings.toml`, docs/rock-tests.md).
+//!
 //! Run: `cargo run --release --example rubber_rings [-- --dx 1e-3] [--out DIR]`
 use clap::Parser;
 use iksph::effects::Effect;

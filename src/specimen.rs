@@ -646,6 +646,14 @@ impl Specimen {
     pub fn positions(&self) -> &[Vector] {
         &self.position
     }
+    /// Initial velocities \[m/s\].
+    pub fn velocities(&self) -> &[Vector] {
+        &self.velocity
+    }
+    /// Material id of every particle (an index into the builder's materials).
+    pub fn material_ids(&self) -> &[u16] {
+        &self.material
+    }
     /// Lattice spacing Δx \[m\].
     pub fn dx(&self) -> f64 {
         self.dx

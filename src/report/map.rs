@@ -17,6 +17,22 @@ pub fn mode_colour(m: FailureMode) -> Rgb {
     }
 }
 
+/// Colour of material `id`: a qualitative palette of eight (Okabe & Ito 2008, colour-blind
+/// safe), repeating after eight.
+pub fn material_colour(id: u16) -> Rgb {
+    const PALETTE: [Rgb; 8] = [
+        [150, 150, 150],
+        [0, 114, 178],
+        [230, 159, 0],
+        [0, 158, 115],
+        [204, 121, 167],
+        [86, 180, 233],
+        [213, 94, 0],
+        [240, 228, 66],
+    ];
+    PALETTE[id as usize % PALETTE.len()]
+}
+
 /// The "cool–warm" diverging colour map of Moreland (2009, *Diverging color maps for scientific
 /// visualization*), perceptually ordered with a neutral grey centre, for t ∈ \[−1, 1\]
 /// (−1 blue: compression; +1 red: tension). Linear interpolation between nine of its samples.

@@ -27,7 +27,9 @@ mod plot;
 
 pub use animation::write_animation;
 pub use canvas::{Canvas, Rgb};
-pub use map::{ColourBar, Decorations, MapView, diverging, mode_colour, particle_map};
+pub use map::{
+    ColourBar, Decorations, MapView, diverging, material_colour, mode_colour, particle_map,
+};
 pub use plot::{Axis, Series, plot};
 
 use crate::cracks::{CrackReport, FailureMap};

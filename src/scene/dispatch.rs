@@ -49,7 +49,7 @@ pub(super) fn simulation(b: &Built) -> crate::Result<Box<dyn SimulationView>> {
     }
 }
 
-/// The failure criterion of a `[[regions]]` material, from its Mohr–Coulomb strength (`None`
+/// The failure criterion of a `[[regions]]` or `[[bodies]]` material, from its Mohr–Coulomb strength (`None`
 /// without a criterion).
 trait FromStrength: Sized {
     fn of(strength: &Option<crate::failure::MohrCoulomb>) -> Self;
@@ -100,7 +100,7 @@ where
     let e = &b.effects;
     let effects: Effects<S, P> = (e.viscosity, s, e.crack_contact, p, e.gravity, e.damping);
     let mut materials = vec![Material::new(b.eos, b.rock.shear_modulus(), f)?];
-    for (rock, eos, strength) in &b.regions {
+    for (rock, eos, strength) in &b.materials {
         materials.push(Material::new(*eos, rock.shear_modulus(), F::of(strength))?);
     }
     let mut builder = Simulation::builder(b.specimen.clone())

@@ -71,6 +71,7 @@ fn base_scene(name: &str, description: &str, specimen: SpecimenSpec) -> Scene {
         fissure_sets: Vec::new(),
         openings: Vec::new(),
         regions: Vec::new(),
+        bodies: Vec::new(),
         platens: None,
         gravity: None,
         confinement: None,
@@ -90,6 +91,9 @@ fn rectangle(w: f64, h: f64, dx: f64) -> SpecimenSpec {
         diameter_m: None,
         flat_angle_deg: None,
         vertices_m: None,
+        inner_diameter_m: None,
+        offset_m: None,
+        velocity_m_s: None,
         dx_m: dx,
         h_over_dx: H_OVER_DX,
         packing: PackingKind::Square,
@@ -196,6 +200,7 @@ pub(super) fn example(name: &str) -> Option<Scene> {
         "elastic_compression" => elastic_scene(),
         "tunnel_breakout" => tunnel_scene(0.8, 20.0),
         "layered_slope" => layered_slope_scene(0.35),
+        "rubber_rings" => rings_scene(),
         _ => return None,
     })
 }
@@ -212,6 +217,9 @@ fn brazilian_scene() -> Scene {
             diameter_m: Some(b.diameter),
             flat_angle_deg: Some(deg(b.arc)),
             vertices_m: None,
+            inner_diameter_m: None,
+            offset_m: None,
+            velocity_m_s: None,
             dx_m: b.dx,
             h_over_dx: H_OVER_DX,
             packing: PackingKind::Square,
@@ -252,6 +260,9 @@ fn slope_scene_at(dx: f64) -> Scene {
             diameter_m: None,
             flat_angle_deg: None,
             vertices_m: Some(Slope::outline().iter().map(|p| [p.x, p.y]).collect()),
+            inner_diameter_m: None,
+            offset_m: None,
+            velocity_m_s: None,
             dx_m: sl.dx,
             h_over_dx: H_OVER_DX,
             packing: PackingKind::Square,
@@ -298,6 +309,56 @@ fn elastic_scene() -> Scene {
     s.time.end_time_s = Some(t_load);
     s.output.sample_every_steps = 25;
     s.output.frame_every_steps = 1000;
+    s
+}
+
+/// PySPH's colliding rubber rings (Gray, Monaghan & Swift 2001; [`crate::peers::colliding_rings`],
+/// field for field): two bodies, the left ring `[specimen]`, the right one `[[bodies]]` (material
+/// 1), Δx 0.5 mm, h = 1.5 Δx, the linear EOS, viscosity α = β = 1, artificial stress ε = 0.3,
+/// n = 4, XSPH 0.5, to 120 µs. Without the energy equation of the library case (the linear EOS
+/// does not read the internal energy).
+fn rings_scene() -> Scene {
+    use super::spec::{ArtificialStressSpec, BodySpec, XsphSpec};
+    let rubber = crate::peers::ring_rubber();
+    let (d, d_in, x, v) = (0.08, 0.06, 0.041, 237.9);
+    let mut s = base_scene(
+        "rubber_rings",
+        "Two rubber rings colliding at 0.059 c0 (Gray, Monaghan & Swift 2001; PySPH's solid_mech/rings.py): the tensile-instability stability case, two bodies.",
+        SpecimenSpec {
+            shape: Shape::Disc,
+            width_m: None,
+            height_m: None,
+            diameter_m: Some(d),
+            flat_angle_deg: None,
+            vertices_m: None,
+            inner_diameter_m: Some(d_in),
+            offset_m: Some([-x, 0.0]),
+            velocity_m_s: Some([v, 0.0]),
+            dx_m: 0.5e-3,
+            h_over_dx: 1.5,
+            packing: PackingKind::Square,
+            jitter_fraction: None,
+            jitter_seed: None,
+        },
+    );
+    s.bodies = vec![BodySpec {
+        shape: Shape::Disc,
+        diameter_m: Some(d),
+        inner_diameter_m: Some(d_in),
+        offset_m: Some([x, 0.0]),
+        velocity_m_s: Some([-v, 0.0]),
+        ..BodySpec::default()
+    }];
+    s.material = material_of(&rubber);
+    s.material.eos = EosKind::Linear;
+    s.effects.viscosity = viscosity((1.0, 1.0));
+    s.effects.artificial_stress = Some(ArtificialStressSpec {
+        epsilon: 0.3,
+        exponent: 4,
+    });
+    s.effects.xsph = Some(XsphSpec { epsilon: 0.5 });
+    s.time.end_time_s = Some(1.2e-4);
+    s.output.frame_every_steps = 500;
     s
 }
 

@@ -1,11 +1,13 @@
 //! Frames of a scene run: a ParaView `.vtp` per frame with the `.pvd` collection, and a failure
-//! map PNG per frame.
+//! map PNG per frame (a material map where nothing can fail and there are several materials).
 
 use super::Scene;
 use super::validate::Built;
 use crate::failure::FailureMode;
 use crate::loading::Sample;
-use crate::report::{Decorations, MapView, mode_colour, mode_legend, particle_map};
+use crate::report::{
+    Decorations, MapView, material_colour, mode_colour, mode_legend, particle_map,
+};
 use crate::simulation::SimulationView;
 use crate::vtk::{Collection, Frame};
 use std::path::{Path, PathBuf};
@@ -49,9 +51,6 @@ impl<'a> Frames<'a> {
             collection.write(&pvd).map_err(|e| (pvd.clone(), e))?;
         }
         if self.scene.output.png {
-            let modes = sim.failure_modes();
-            let intact = vec![FailureMode::Intact; sim.len()];
-            let modes = modes.unwrap_or(&intact);
             let labels = self.curve.labels();
             let title = format!(
                 "{}  step {step}  {} {:.4}",
@@ -59,20 +58,73 @@ impl<'a> Frames<'a> {
                 labels.y,
                 sample.stress * labels.y_scale
             );
-            let img = particle_map(
-                sim.positions(),
-                &self.view,
-                &title,
-                &Decorations {
-                    legend: mode_legend(modes),
-                    ..Decorations::default()
-                },
-                |i| mode_colour(modes[i]),
-            );
+            let view = covering(&self.view, sim.positions());
+            let ids = sim.material_ids();
+            let img = match sim.failure_modes() {
+                // Nothing can fail and there are several materials (regions, bodies): colour
+                // by material.
+                None if ids.iter().any(|&m| m != 0) => {
+                    let n = ids.iter().copied().max().unwrap_or(0) as usize + 1;
+                    let mut count = vec![0usize; n];
+                    for &m in ids {
+                        count[m as usize] += 1;
+                    }
+                    let legend = (0..n)
+                        .filter(|&m| count[m] > 0)
+                        .map(|m| {
+                            (
+                                material_colour(m as u16),
+                                format!("material {m} ({})", count[m]),
+                            )
+                        })
+                        .collect();
+                    particle_map(
+                        sim.positions(),
+                        &view,
+                        &title,
+                        &Decorations {
+                            legend,
+                            ..Decorations::default()
+                        },
+                        |i| material_colour(ids[i]),
+                    )
+                }
+                modes => {
+                    let intact = vec![FailureMode::Intact; sim.len()];
+                    let modes = modes.unwrap_or(&intact);
+                    particle_map(
+                        sim.positions(),
+                        &view,
+                        &title,
+                        &Decorations {
+                            legend: mode_legend(modes),
+                            ..Decorations::default()
+                        },
+                        |i| mode_colour(modes[i]),
+                    )
+                }
+            };
             let path = frames_dir.join(format!("crack_{step:09}.png"));
             img.save(&path).map_err(|e| (path.clone(), e))?;
         }
         Ok(())
+    }
+}
+
+/// `view`, or where particles have left it (bodies in flight), the box of `view` and the
+/// particles with the same margin.
+fn covering(view: &MapView, positions: &[crate::Vector]) -> MapView {
+    let (lo, hi) = positions
+        .iter()
+        .fold((view.lo, view.hi), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    if lo == view.lo && hi == view.hi {
+        return *view;
+    }
+    let margin = crate::Vector::splat(2.0 * view.dx + 0.02 * (hi - lo).max_element());
+    MapView {
+        lo: lo - margin,
+        hi: hi + margin,
+        ..*view
     }
 }
 

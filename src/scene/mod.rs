@@ -228,7 +228,7 @@ impl Scene {
 
     /// The starter scene of an example (`iksph new NAME`): `single_flaw`, `two_flaws`,
     /// `flaw_array`, `intact_ucs`, `brazilian_disc`, `jointed_slope`, `elastic_compression`,
-    /// `biaxial`, `tunnel_breakout` or `layered_slope`.
+    /// `biaxial`, `tunnel_breakout`, `layered_slope` or `rubber_rings`.
     /// `None` for another name.
     pub fn example(name: &str) -> Option<Self> {
         examples::example(name)
@@ -263,7 +263,7 @@ impl Scene {
     }
 
     /// Names accepted by [`Scene::example`].
-    pub const EXAMPLES: [&'static str; 10] = [
+    pub const EXAMPLES: [&'static str; 11] = [
         "single_flaw",
         "two_flaws",
         "flaw_array",
@@ -274,5 +274,6 @@ impl Scene {
         "biaxial",
         "tunnel_breakout",
         "layered_slope",
+        "rubber_rings",
     ];
 }

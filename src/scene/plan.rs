@@ -17,6 +17,8 @@ pub struct Plan {
     pub pdsm_marked: usize,
     /// Fissures seeded (explicit and generated).
     pub fissures: usize,
+    /// Bodies: `[specimen]` and each `[[bodies]]` entry.
+    pub bodies: usize,
     /// Smoothing length h \[m\].
     pub smoothing_length_m: f64,
     /// P-wave speed √((K + 4G/3)/ρ) \[m/s\].
@@ -57,8 +59,15 @@ impl std::fmt::Display for Plan {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "particles        {} ({} removed or flagged by PDSM, {} fissures)",
-            self.particles, self.pdsm_marked, self.fissures
+            "particles        {} ({} removed or flagged by PDSM, {} fissures){}",
+            self.particles,
+            self.pdsm_marked,
+            self.fissures,
+            if self.bodies > 1 {
+                format!(" in {} bodies", self.bodies)
+            } else {
+                String::new()
+            }
         )?;
         writeln!(f, "h                {:.4e} m", self.smoothing_length_m)?;
         writeln!(f, "P-wave speed     {:.1} m/s", self.p_wave_speed_m_s)?;
@@ -188,6 +197,7 @@ impl Built {
             particles: n,
             pdsm_marked: self.pdsm_marked,
             fissures: self.fissures.len(),
+            bodies: 1 + scene.bodies.len(),
             smoothing_length_m: h,
             p_wave_speed_m_s: c,
             stable_time_step_s: MAX_COURANT * stable,

@@ -41,6 +41,10 @@ pub struct Scene {
     /// particle in several takes the last.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub regions: Vec<RegionSpec>,
+    /// Further bodies beside `[specimen]` (issue 17), on its spacing and packing: body k is
+    /// material `regions.len() + k + 1`, the scene's material with the body's values replaced.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySpec>,
     /// Two frictionless rigid platens on the bottom and top faces, closing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platens: Option<PlatenSpec>,
@@ -71,13 +75,15 @@ pub struct Scene {
 pub use crate::confinement::Face as Side;
 
 /// Specimen shapes.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Shape {
-    /// `width_m` × `height_m`, lower-left corner at the origin.
+    /// `width_m` × `height_m`, lower-left corner at the origin (or at `offset_m`).
+    #[default]
     Rectangle,
-    /// Disc of `diameter_m` centred at the origin, optionally with two flats (`flat_angle_deg`,
-    /// the loading arc 2α of a Brazilian test).
+    /// Disc of `diameter_m` centred at the origin (or at `offset_m`), optionally with two flats
+    /// (`flat_angle_deg`, the loading arc 2α of a Brazilian test) or a concentric hole
+    /// (`inner_diameter_m`: a ring).
     Disc,
     /// Polygon `vertices_m` (counter-clockwise or clockwise).
     Polygon,
@@ -98,12 +104,22 @@ pub struct SpecimenSpec {
     /// Disc diameter \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diameter_m: Option<f64>,
+    /// Disc: the diameter of a concentric hole \[m\] (a ring); absent: a full disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_m: Option<f64>,
     /// Disc loading arc 2α \[°\] (flats at y = ±R cos α); 0 = no flats.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flat_angle_deg: Option<f64>,
     /// Polygon vertices \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// Where the shape is placed \[m\]: the rectangle's lower-left corner, the disc's centre,
+    /// a shift of the polygon's vertices (default \[0, 0\]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<[f64; 2]>,
+    /// Initial velocity of every particle \[m/s\] (default at rest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_m_s: Option<[f64; 2]>,
     /// Particle spacing Δx \[m\].
     pub dx_m: f64,
     /// Smoothing length over spacing, h/Δx ∈ \[1, 2\] (default 1.2).
@@ -426,6 +442,62 @@ pub struct RegionSpec {
     /// G_f of the region's crack band \[J/m²\] (with a failure criterion; the scene's
     /// `[failure] band_width_dx` and mode-II energy). Absent: the scene's
     /// `fracture_energy_j_m2`, if any, with the region's own E and σ_t.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fracture_energy_j_m2: Option<f64>,
+}
+
+/// `[[bodies]]`: a further body of the scene, a shape with the fields of `[specimen]`'s
+/// (placed by `offset_m`, moving at `velocity_m_s`), filled on `[specimen]`'s spacing and
+/// packing, whose particles take the `[material]` and `[failure]` values with the ones given
+/// here replaced. Bodies must not overlap.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// `rectangle`, `disc` or `polygon`.
+    pub shape: Shape,
+    /// Rectangle width \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Rectangle height \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// Disc diameter \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// Disc: the diameter of a concentric hole \[m\] (a ring).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_m: Option<f64>,
+    /// Disc loading arc 2α \[°\]; 0 = no flats.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flat_angle_deg: Option<f64>,
+    /// Polygon vertices \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// Where the shape is placed \[m\] (as `[specimen] offset_m`; default \[0, 0\]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<[f64; 2]>,
+    /// Initial velocity \[m/s\] (default at rest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_m_s: Option<[f64; 2]>,
+    /// ρ0 \[kg/m³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_kg_m3: Option<f64>,
+    /// E \[Pa\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_pa: Option<f64>,
+    /// ν.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// c \[Pa\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion_pa: Option<f64>,
+    /// φ \[°\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_angle_deg: Option<f64>,
+    /// σ_t \[Pa\] (with a failure criterion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensile_strength_pa: Option<f64>,
+    /// G_f of the body's crack band \[J/m²\] (as a region's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fracture_energy_j_m2: Option<f64>,
 }

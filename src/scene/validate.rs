@@ -92,9 +92,10 @@ pub struct Built {
     pub eos: SceneEos,
     /// Strength, when failure is on.
     pub strength: Option<MohrCoulomb>,
-    /// The `[[regions]]`' materials (material ids 1, 2, …): elastic constants, EOS, strength
-    /// (their crack bands are in `crack_bands`).
-    pub regions: Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>,
+    /// The materials after the scene's (ids 1, 2, …): each `[[regions]]` entry's, then each
+    /// `[[bodies]]` entry's; elastic constants, EOS, strength (their crack bands are in
+    /// `crack_bands`).
+    pub materials: Vec<(Elastic, SceneEos, Option<MohrCoulomb>)>,
     /// The fracture coupling (used when failure is on).
     pub coupling: CouplingKind,
     /// The criterion sees the kernel-averaged stress.
@@ -102,7 +103,8 @@ pub struct Built {
     /// Three-point crack shielding.
     pub crack_shielding: bool,
     /// Tensile failure softens over these crack bands, one per material (the scene's, then
-    /// each region's; `None`: that material fails at once); empty without any band.
+    /// each region's and each body's; `None`: that material fails at once); empty without any
+    /// band.
     pub crack_bands: Vec<Option<CrackBand>>,
     /// Seeded Weibull strengths per particle.
     pub weibull: Option<crate::heterogeneity::Weibull>,
@@ -124,7 +126,8 @@ pub struct Built {
     pub time_step: TimeStep,
     /// What the curve measures.
     pub curve: Curve,
-    /// Width and height (rectangle; for the axial stress) or diameter (disc) \[m\].
+    /// Width and height (rectangle; for the axial stress) or diameter (disc) \[m\]; with
+    /// several bodies, the extent of their joint bounding box.
     pub size: Vector,
     /// Overload rate λ of the gravity ramp \[1/s\] (0 without).
     pub overload_rate: f64,
@@ -166,8 +169,11 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
                 .map_err(|e| (field.clone(), e.to_string()))?;
         }
     }
-    let (regions, region_bands): (Vec<_>, Vec<_>) =
-        regions(scene, &mut specimen, dx)?.into_iter().unzip();
+    let mut materials = regions(scene, &mut specimen, dx)?;
+    for (k, b) in scene.bodies.iter().enumerate() {
+        materials.push(overridden(scene, &format!("bodies[{k}]"), &b.into(), dx)?);
+    }
+    let (materials, region_bands): (Vec<_>, Vec<_>) = materials.into_iter().unzip();
     let crack_bands: Vec<Option<CrackBand>> =
         std::iter::once(crack_band).chain(region_bands).collect();
     let crack_bands = if crack_bands.iter().all(Option::is_none) {
@@ -193,7 +199,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         rock,
         eos,
         strength,
-        regions,
+        materials,
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
         crack_shielding: scene.failure.shielding,
@@ -370,7 +376,8 @@ fn friction(scene: &Scene, failure: bool) -> Check<Option<crate::damage::Residua
 }
 
 /// The scene material's crack band (`[failure] fracture_energy_j_m2`), if any. The band width
-/// and the mode-II energy without a fracture energy anywhere (here or in a region) are refused.
+/// and the mode-II energy without a fracture energy anywhere (here, in a region or in a body)
+/// are refused.
 fn crack_band(
     scene: &Scene,
     rock: &Elastic,
@@ -383,6 +390,10 @@ fn crack_band(
             .regions
             .iter()
             .all(|r| r.fracture_energy_j_m2.is_none())
+            && scene
+                .bodies
+                .iter()
+                .all(|b| b.fracture_energy_j_m2.is_none())
         {
             for (field, v) in [
                 ("failure.band_width_dx", f.band_width_dx),
@@ -495,8 +506,103 @@ fn walls(scene: &Scene, specimen: &Specimen, rock: &Elastic, dx: f64) -> Check<V
     Ok(walls)
 }
 
-/// A `[[regions]]` material: elastic constants, EOS, strength.
+/// A region's or body's material: elastic constants, EOS, strength.
 type RegionMaterial = (Elastic, SceneEos, Option<MohrCoulomb>);
+
+/// The values of a `[[regions]]` or `[[bodies]]` entry that replace the scene's `[material]`
+/// and `[failure]` ones.
+struct Overrides {
+    density_kg_m3: Option<f64>,
+    youngs_modulus_pa: Option<f64>,
+    poisson_ratio: Option<f64>,
+    cohesion_pa: Option<f64>,
+    friction_angle_deg: Option<f64>,
+    tensile_strength_pa: Option<f64>,
+    fracture_energy_j_m2: Option<f64>,
+}
+
+impl From<&super::spec::RegionSpec> for Overrides {
+    fn from(r: &super::spec::RegionSpec) -> Self {
+        Overrides {
+            density_kg_m3: r.density_kg_m3,
+            youngs_modulus_pa: r.youngs_modulus_pa,
+            poisson_ratio: r.poisson_ratio,
+            cohesion_pa: r.cohesion_pa,
+            friction_angle_deg: r.friction_angle_deg,
+            tensile_strength_pa: r.tensile_strength_pa,
+            fracture_energy_j_m2: r.fracture_energy_j_m2,
+        }
+    }
+}
+
+impl From<&super::spec::BodySpec> for Overrides {
+    fn from(b: &super::spec::BodySpec) -> Self {
+        Overrides {
+            density_kg_m3: b.density_kg_m3,
+            youngs_modulus_pa: b.youngs_modulus_pa,
+            poisson_ratio: b.poisson_ratio,
+            cohesion_pa: b.cohesion_pa,
+            friction_angle_deg: b.friction_angle_deg,
+            tensile_strength_pa: b.tensile_strength_pa,
+            fracture_energy_j_m2: b.fracture_energy_j_m2,
+        }
+    }
+}
+
+/// The material and strength of a region or body (`field`, e.g. `regions[0]`): the scene's
+/// with `r`'s values, and its crack band (its G_f, or the scene's, with its own E and σ_t).
+fn overridden(
+    scene: &Scene,
+    field: &str,
+    r: &Overrides,
+    dx: f64,
+) -> Check<(RegionMaterial, Option<CrackBand>)> {
+    let rename = |(f, m): (String, String)| {
+        let f = f
+            .replace("material.", &format!("{field}."))
+            .replace("failure.", &format!("{field}."));
+        (f, m)
+    };
+    let mut m = scene.material.clone();
+    m.density_kg_m3 = r.density_kg_m3.unwrap_or(m.density_kg_m3);
+    m.youngs_modulus_pa = r.youngs_modulus_pa.unwrap_or(m.youngs_modulus_pa);
+    m.poisson_ratio = r.poisson_ratio.unwrap_or(m.poisson_ratio);
+    let (rk, eos) = material(&m).map_err(rename)?;
+    let strength = if scene.failure.criterion == CriterionKind::None {
+        for (name, v) in [
+            ("cohesion_pa", r.cohesion_pa),
+            ("friction_angle_deg", r.friction_angle_deg),
+            ("tensile_strength_pa", r.tensile_strength_pa),
+        ] {
+            unused(
+                &format!("{field}.{name}"),
+                &v,
+                "without a failure criterion",
+            )?;
+        }
+        None
+    } else {
+        let mut f = scene.failure.clone();
+        f.cohesion_pa = r.cohesion_pa.or(f.cohesion_pa);
+        f.friction_angle_deg = r.friction_angle_deg.or(f.friction_angle_deg);
+        f.tensile_strength_pa = r.tensile_strength_pa.or(f.tensile_strength_pa);
+        strength_of(&f).map_err(rename)?
+    };
+    // The region's own band (its G_f, or the scene's, with its own E and σ_t).
+    let band = match r
+        .fracture_energy_j_m2
+        .or(scene.failure.fracture_energy_j_m2)
+    {
+        // A band that would snap back with the region's own E and σ_t is refused at the
+        // region's G_f, the value to give (the message says the smallest that would do).
+        Some(g) => {
+            let at = format!("{field}.fracture_energy_j_m2");
+            Some(band_of(scene, g, &at, &rk, strength.as_ref(), dx)?)
+        }
+        None => None,
+    };
+    Ok(((rk, eos, strength), band))
+}
 
 /// The `[[regions]]`: each region's material and strength (the scene's with the region's
 /// values) and crack band, and the particles inside it given its material id (k + 1; the last
@@ -512,50 +618,7 @@ fn regions(
     }
     for (k, r) in scene.regions.iter().enumerate() {
         let field = format!("regions[{k}]");
-        let rename = |(f, m): (String, String)| {
-            let f = f
-                .replace("material.", &format!("{field}."))
-                .replace("failure.", &format!("{field}."));
-            (f, m)
-        };
-        let mut m = scene.material.clone();
-        m.density_kg_m3 = r.density_kg_m3.unwrap_or(m.density_kg_m3);
-        m.youngs_modulus_pa = r.youngs_modulus_pa.unwrap_or(m.youngs_modulus_pa);
-        m.poisson_ratio = r.poisson_ratio.unwrap_or(m.poisson_ratio);
-        let (rk, eos) = material(&m).map_err(rename)?;
-        let strength = if scene.failure.criterion == CriterionKind::None {
-            for (name, v) in [
-                ("cohesion_pa", r.cohesion_pa),
-                ("friction_angle_deg", r.friction_angle_deg),
-                ("tensile_strength_pa", r.tensile_strength_pa),
-            ] {
-                unused(
-                    &format!("{field}.{name}"),
-                    &v,
-                    "without a failure criterion",
-                )?;
-            }
-            None
-        } else {
-            let mut f = scene.failure.clone();
-            f.cohesion_pa = r.cohesion_pa.or(f.cohesion_pa);
-            f.friction_angle_deg = r.friction_angle_deg.or(f.friction_angle_deg);
-            f.tensile_strength_pa = r.tensile_strength_pa.or(f.tensile_strength_pa);
-            strength_of(&f).map_err(rename)?
-        };
-        // The region's own band (its G_f, or the scene's, with its own E and σ_t).
-        let band = match r
-            .fracture_energy_j_m2
-            .or(scene.failure.fracture_energy_j_m2)
-        {
-            // A band that would snap back with the region's own E and σ_t is refused at the
-            // region's G_f, the value to give (the message says the smallest that would do).
-            Some(g) => {
-                let at = format!("{field}.fracture_energy_j_m2");
-                Some(band_of(scene, g, &at, &rk, strength.as_ref(), dx)?)
-            }
-            None => None,
-        };
+        let material = overridden(scene, &field, &r.into(), dx)?;
         let inside: Box<dyn Fn(Vector) -> bool> = match (&r.vertices_m, r.layer_y_m) {
             (Some(v), None) => {
                 let v: Vec<Vector> = v
@@ -589,7 +652,7 @@ fn regions(
         if specimen.set_material_where((k + 1) as u16, inside) == 0 {
             return bad(field, "holds no particle of the specimen");
         }
-        out.push(((rk, eos, strength), band));
+        out.push(material);
     }
     Ok(out)
 }

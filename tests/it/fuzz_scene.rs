@@ -167,10 +167,10 @@ fn perturbed(
     lines.join("\n")
 }
 
-/// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set; platens,
-/// gravity, PDSM modes), the base the value fuzzer perturbs, in the order of
+/// Every shipped scene (rectangles, a disc, a polygon slope with a fissure set, two rings;
+/// platens, gravity, PDSM modes, bodies), the base the value fuzzer perturbs, in the order of
 /// [`Scene::EXAMPLES`].
-const BASES: [&str; 10] = [
+const BASES: [&str; 11] = [
     GOOD,
     include_str!("../../scenes/two_flaws.toml"),
     include_str!("../../scenes/flaw_array.toml"),
@@ -181,6 +181,7 @@ const BASES: [&str; 10] = [
     include_str!("../../scenes/biaxial.toml"),
     include_str!("../../scenes/tunnel_breakout.toml"),
     include_str!("../../scenes/layered_slope.toml"),
+    include_str!("../../scenes/rubber_rings.toml"),
 ];
 
 /// `scene` with its lattice spacing `dx_m` `factor` times coarser, so the perturbed scenes that

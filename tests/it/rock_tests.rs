@@ -680,8 +680,8 @@ fn region_fields_are_checked_by_name() {
         ..Default::default()
     }];
     let built = s.build().unwrap();
-    assert_eq!(built.regions.len(), 1);
-    assert!((built.regions[0].2.unwrap().tensile_strength() - 0.5e6).abs() < 1e-9);
+    assert_eq!(built.materials.len(), 1);
+    assert!((built.materials[0].2.unwrap().tensile_strength() - 0.5e6).abs() < 1e-9);
     let sim = s.simulation().unwrap();
     for (x, &m) in SimulationView::positions(sim.as_ref())
         .iter()
@@ -690,6 +690,215 @@ fn region_fields_are_checked_by_name() {
         assert_eq!(m == 1, x.y >= 0.04 && x.y < 0.06, "{x}");
     }
     assert_eq!(Scene::parse(&s.to_toml(), "x").unwrap(), s);
+}
+
+#[test]
+fn stacked_bodies_are_the_layered_block() {
+    // The elastic block of the series test, its stiff upper half once a layer region and once
+    // a second body on top: the same particles (to the rounding of 0.025 + 0.5 Δx against
+    // 10.5 Δx), material ids, nominal size and curve.
+    use iksph::scene::{BodySpec, RegionSpec, Shape};
+    let e2 = 2.0 * paper_rock().youngs_modulus();
+    let mut layered = Scene::example("elastic_compression").unwrap();
+    layered.specimen.dx_m = 2.5e-3;
+    layered.time.max_steps = 400;
+    let mut stacked = layered.clone();
+    layered.regions = vec![RegionSpec {
+        layer_y_m: Some([0.025, 1.0]),
+        youngs_modulus_pa: Some(e2),
+        ..Default::default()
+    }];
+    stacked.specimen.height_m = Some(0.025);
+    stacked.bodies = vec![BodySpec {
+        shape: Shape::Rectangle,
+        width_m: Some(0.025),
+        height_m: Some(0.025),
+        offset_m: Some([0.0, 0.025]),
+        youngs_modulus_pa: Some(e2),
+        ..Default::default()
+    }];
+    let (a, b) = (layered.build().unwrap(), stacked.build().unwrap());
+    assert_eq!(a.specimen.len(), b.specimen.len());
+    for (p, q) in a.specimen.positions().iter().zip(b.specimen.positions()) {
+        assert!((*p - *q).length() < 1e-15, "{p} against {q}");
+    }
+    assert_eq!(a.specimen.material_ids(), b.specimen.material_ids());
+    assert_eq!(
+        b.specimen
+            .material_ids()
+            .iter()
+            .filter(|&&m| m == 1)
+            .count(),
+        100
+    );
+    assert_eq!(a.size, b.size);
+    assert_eq!(b.materials.len(), 1);
+    assert_eq!(b.materials[0].0.youngs_modulus(), e2);
+    let (ra, rb) = (run_scene(&layered), run_scene(&stacked));
+    assert_eq!(ra.record.samples.len(), rb.record.samples.len());
+    for (x, y) in ra.record.samples.iter().zip(&rb.record.samples) {
+        assert!((x.strain - y.strain).abs() <= 1e-12 * x.strain.abs().max(1e-12));
+        assert!((x.stress - y.stress).abs() <= 1e-9 * x.stress.abs().max(1.0));
+    }
+    assert!(rb.record.samples.last().unwrap().stress > 0.0);
+    let plan = stacked.plan().unwrap();
+    assert_eq!(plan.bodies, 2);
+    assert!(plan.to_string().contains("in 2 bodies"), "{plan}");
+}
+
+#[test]
+fn the_rubber_rings_scene_is_the_library_case() {
+    // `iksph new rubber_rings` at Δx 2 mm against `peers::colliding_rings` with the same
+    // numerics: the same particles and velocities, one material per ring, and the same
+    // energies after 300 steps of the impact (to the rounding of another summation order).
+    use iksph::effects::{ArtificialStress, ArtificialViscosity, Xsph};
+    let dx = 2e-3;
+    let mut scene = Scene::example("rubber_rings").unwrap();
+    scene.specimen.dx_m = dx;
+    let built = scene.build().unwrap();
+    let lib = iksph::peers::colliding_rings(dx).unwrap();
+    assert_eq!(built.specimen.len(), lib.len());
+    let key = |p: &Vector| {
+        (
+            (p.x / dx * 2.0).round() as i64,
+            (p.y / dx * 2.0).round() as i64,
+        )
+    };
+    let mut a: Vec<_> = built.specimen.positions().iter().map(key).collect();
+    let mut b: Vec<_> = lib.positions().iter().map(key).collect();
+    a.sort_unstable();
+    b.sort_unstable();
+    assert_eq!(a, b, "the same lattice points");
+    let sp = &built.specimen;
+    for ((p, v), &m) in sp
+        .positions()
+        .iter()
+        .zip(sp.velocities())
+        .zip(sp.material_ids())
+    {
+        assert_eq!(m, u16::from(p.x > 0.0), "the right ring is material 1");
+        assert_eq!(v.x, if p.x > 0.0 { -237.9 } else { 237.9 });
+    }
+    let rubber = iksph::peers::ring_rubber();
+    let mut lib_sim = Simulation::builder(lib)
+        .material(Material::elastic(rubber).with_eos(iksph::eos::Linear::from_elastic(&rubber)))
+        .smoothing_ratio(1.5)
+        .effects((
+            ArtificialViscosity::new(1.0, 1.0).unwrap(),
+            ArtificialStress::new(0.3, 4).unwrap(),
+            Xsph::new(0.5).unwrap(),
+        ))
+        .build()
+        .unwrap();
+    let mut sim = Scene::simulation_of(&built).unwrap();
+    let ke0 = sim.kinetic_energy();
+    assert!((ke0 / lib_sim.kinetic_energy() - 1.0).abs() < 1e-12);
+    sim.run_steps(300).unwrap();
+    lib_sim.run_steps(300).unwrap();
+    assert!((sim.time() / lib_sim.time() - 1.0).abs() < 1e-9);
+    let (ke, se) = (sim.kinetic_energy(), sim.strain_energy());
+    assert!(
+        ke < 0.9 * ke0,
+        "the rings have met: E_kin {ke:e} of {ke0:e}"
+    );
+    assert!((ke / lib_sim.kinetic_energy() - 1.0).abs() < 1e-6);
+    assert!((se / lib_sim.strain_energy() - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn body_fields_are_checked_by_name() {
+    use iksph::scene::{BodySpec, Shape};
+    let mut base = Scene::example("rubber_rings").unwrap();
+    base.specimen.dx_m = 2e-3;
+    let ring = base.bodies[0].clone();
+    let err = |b: BodySpec| {
+        let mut s = base.clone();
+        s.bodies = vec![b];
+        s.build().unwrap_err().to_string()
+    };
+    let cases = [
+        (
+            BodySpec {
+                offset_m: Some([0.02, 0.0]),
+                ..ring.clone()
+            },
+            "bodies[0]",
+            "overlaps specimen",
+        ),
+        (
+            BodySpec {
+                inner_diameter_m: Some(0.09),
+                ..ring.clone()
+            },
+            "bodies[0].inner_diameter_m",
+            "below diameter_m",
+        ),
+        (
+            BodySpec {
+                shape: Shape::Rectangle,
+                width_m: Some(0.01),
+                height_m: Some(0.01),
+                diameter_m: None,
+                ..ring.clone()
+            },
+            "bodies[0].inner_diameter_m",
+            "not used",
+        ),
+        (
+            BodySpec {
+                velocity_m_s: Some([f64::NAN, 0.0]),
+                ..ring.clone()
+            },
+            "bodies[0].velocity_m_s",
+            "finite",
+        ),
+        (
+            BodySpec {
+                poisson_ratio: Some(0.7),
+                ..ring.clone()
+            },
+            "bodies[0].poisson_ratio",
+            "",
+        ),
+        (
+            BodySpec {
+                tensile_strength_pa: Some(1e6),
+                ..ring.clone()
+            },
+            "bodies[0].tensile_strength_pa",
+            "without a failure criterion",
+        ),
+        (
+            BodySpec {
+                fracture_energy_j_m2: Some(5.0),
+                ..ring.clone()
+            },
+            "bodies[0].fracture_energy_j_m2",
+            "criterion",
+        ),
+    ];
+    for (body, field, why) in cases {
+        let e = err(body);
+        assert!(e.contains(field) && e.contains(why), "{field}: {e}");
+    }
+    // The specimen's own ring fields are named there.
+    let mut s = base.clone();
+    s.specimen.inner_diameter_m = Some(0.0);
+    let e = s.build().unwrap_err().to_string();
+    assert!(e.contains("specimen.inner_diameter_m"), "{e}");
+    // A body with its own strength in a scene with a criterion builds, as material 1.
+    let mut s = Scene::example("single_flaw").unwrap();
+    s.specimen.dx_m = 2.5e-3;
+    s.bodies = vec![BodySpec {
+        shape: Shape::Disc,
+        diameter_m: Some(0.02),
+        offset_m: Some([0.1, 0.05]),
+        tensile_strength_pa: Some(1e6),
+        ..Default::default()
+    }];
+    let built = s.build().unwrap();
+    assert_eq!(built.materials[0].2.unwrap().tensile_strength(), 1e6);
+    assert_eq!(built.crack_bands.len(), 2, "the body has its own band");
 }
 
 #[test]
