@@ -21,7 +21,8 @@ pub struct Plan {
     pub bodies: usize,
     /// Smoothing length h \[m\].
     pub smoothing_length_m: f64,
-    /// P-wave speed √((K + 4G/3)/ρ) \[m/s\].
+    /// P-wave speed √((K + 4G/3)/ρ) \[m/s\], the largest of the scene's, regions' and bodies'
+    /// materials (the one that sets the time step).
     pub p_wave_speed_m_s: f64,
     /// Largest stable time step of the initial state, Courant 0.5 × h/(c_P (1 + 1.2 α)) \[s\]
     /// (α of the artificial viscosity, 0 without).
@@ -129,8 +130,9 @@ impl Built {
     pub fn plan(&self, scene: &Scene, threads: usize) -> Plan {
         let n = self.specimen.len() - self.excavated;
         let h = self.h_over_dx * self.specimen.dx();
-        let c = self.rock.p_wave_speed();
-        let stable = h / self.effects.signal_speed(&self.rock);
+        let fastest = super::validate::fastest(&self.rock, &self.materials);
+        let c = fastest.p_wave_speed();
+        let stable = h / self.effects.signal_speed(fastest);
         let dt = match self.time_step {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Courant(k) => k * stable,

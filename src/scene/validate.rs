@@ -189,7 +189,8 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         specimen = specimen.with_in_situ(&field, rock.poisson_ratio());
     }
     let effects = effects(scene, strength.is_some())?;
-    let time_step = time_step(scene, h_over_dx * dx, effects.signal_speed(&rock))?;
+    let fastest = fastest(&rock, &materials);
+    let time_step = time_step(scene, h_over_dx * dx, effects.signal_speed(fastest))?;
     let curve = curve(scene)?;
     let options = options(scene)?;
     Ok(Built {
@@ -221,6 +222,18 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
             .and_then(|g| g.overload_rate_per_s)
             .unwrap_or(0.0),
         options,
+    })
+}
+
+/// Of the scene's material and the regions' and bodies' `materials`, the one with the largest
+/// P-wave speed (the one that sets the time step).
+pub(super) fn fastest<'a>(rock: &'a Elastic, materials: &'a [RegionMaterial]) -> &'a Elastic {
+    materials.iter().map(|m| &m.0).fold(rock, |a, b| {
+        if b.p_wave_speed() > a.p_wave_speed() {
+            b
+        } else {
+            a
+        }
     })
 }
 

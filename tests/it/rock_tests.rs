@@ -899,6 +899,12 @@ fn body_fields_are_checked_by_name() {
     let built = s.build().unwrap();
     assert_eq!(built.materials[0].2.unwrap().tensile_strength(), 1e6);
     assert_eq!(built.crack_bands.len(), 2, "the body has its own band");
+    // A body four times as stiff sets the time step: c_P twice the rock's, half the step.
+    let plain = s.plan().unwrap();
+    s.bodies[0].youngs_modulus_pa = Some(4.0 * paper_rock().youngs_modulus());
+    let stiff = s.plan().unwrap();
+    assert!((stiff.p_wave_speed_m_s / plain.p_wave_speed_m_s - 2.0).abs() < 1e-12);
+    assert!((plain.time_step_s / stiff.time_step_s - 2.0).abs() < 1e-12);
 }
 
 #[test]
