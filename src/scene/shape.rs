@@ -111,9 +111,8 @@ pub(super) fn shape(scene: &Scene, dx: f64, memory: f64) -> Check<(Specimen, Vec
     let mut points = 0.0;
     let mut size = Vector::ZERO;
     for (k, o) in outlines.enumerate() {
-        let (s, nominal, region) = square_shape(&o, dx, memory)?;
+        let (s, nominal, region) = square_shape(&o, dx, memory, points)?;
         points += region.points;
-        small_enough(points, memory)?;
         let mut s = if packing == Packing::Square {
             s
         } else {
@@ -168,8 +167,15 @@ struct Region {
     points: f64,
 }
 
-/// The square-lattice body of a shape, its nominal size and its region.
-fn square_shape(o: &Outline, dx: f64, memory: f64) -> Check<(Specimen, Vector, Region)> {
+/// The square-lattice body of a shape, its nominal size and its region; refused before it is
+/// allocated if its lattice points and the `before` of the bodies already filled would not fit
+/// in `memory`.
+fn square_shape(
+    o: &Outline,
+    dx: f64,
+    memory: f64,
+    before: f64,
+) -> Check<(Specimen, Vector, Region)> {
     let lib = |field: &str, e: crate::Error| (field.to_string(), e.to_string());
     let f = |name: &str| o.field(name);
     let offset = match o.offset_m {
@@ -191,7 +197,7 @@ fn square_shape(o: &Outline, dx: f64, memory: f64) -> Check<(Specimen, Vector, R
             unused(&f("diameter_m"), &o.diameter_m, why)?;
             unused(&f("flat_angle_deg"), &o.flat_angle_deg, why)?;
             unused(&f("vertices_m"), &o.vertices_m, why)?;
-            let points = small_enough(Specimen::lattice_points(w, h, dx), memory)?;
+            let points = small_enough(before, Specimen::lattice_points(w, h, dx), memory)?;
             let s = Specimen::rectangle(offset, Vector::new(w, h), dx)
                 .map_err(|e| lib(&o.prefix, e))?;
             let hi = offset + Vector::new(w, h);
@@ -213,7 +219,7 @@ fn square_shape(o: &Outline, dx: f64, memory: f64) -> Check<(Specimen, Vector, R
             unused(&f("width_m"), &o.width_m, why)?;
             unused(&f("height_m"), &o.height_m, why)?;
             unused(&f("vertices_m"), &o.vertices_m, why)?;
-            let points = small_enough(Specimen::lattice_points(d, d, dx), memory)?;
+            let points = small_enough(before, Specimen::lattice_points(d, d, dx), memory)?;
             let r = 0.5 * d;
             let r_in = match o.inner_diameter_m {
                 None => 0.0,
@@ -295,6 +301,7 @@ fn square_shape(o: &Outline, dx: f64, memory: f64) -> Check<(Specimen, Vector, R
                 |(lo, hi), &p| (lo.min(p), hi.max(p)),
             );
             let points = small_enough(
+                before,
                 Specimen::lattice_points(hi.x - lo.x, hi.y - lo.y, dx),
                 memory,
             )?;
@@ -315,17 +322,18 @@ fn square_shape(o: &Outline, dx: f64, memory: f64) -> Check<(Specimen, Vector, R
     }
 }
 
-/// Refuse, before allocating anything, `n` lattice points whose run would need more than
-/// 80 % of `have` bytes, with the estimate; `n` back. The count is the lattice fill's own
+/// Refuse, before allocating them, `n` lattice points that with the `before` already there
+/// would need more than 80 % of `have` bytes for the run, with the estimate; `n` back. The count is the lattice fill's own
 /// ([`Specimen::lattice_points`]), so a huge extent in one direction and a tiny one in the
 /// other cannot slip through.
-fn small_enough(n: f64, have: f64) -> Check<f64> {
-    let need = memory_estimate(n);
+fn small_enough(before: f64, n: f64, have: f64) -> Check<f64> {
+    let need = memory_estimate(before + n);
     if need.is_nan() || need > 0.8 * have {
         return bad(
             "specimen.dx_m",
             format!(
-                "would give ≈ {n:.2e} particles and need ≈ {:.2} GB ({} B per particle), more than 80 % of the {:.2} GB available; use a larger spacing",
+                "would give ≈ {:.2e} particles and need ≈ {:.2} GB ({} B per particle), more than 80 % of the {:.2} GB available; use a larger spacing",
+                before + n,
                 need / 1e9,
                 BYTES_PER_PARTICLE,
                 have / 1e9

@@ -881,6 +881,16 @@ fn body_fields_are_checked_by_name() {
         let e = err(body);
         assert!(e.contains(field) && e.contains(why), "{field}: {e}");
     }
+    // The memory check counts every body: at 80 MB one ring of the default 0.5 mm fits
+    // (2.56e4 lattice points, ≈ 51 MB estimated against 80 % of 80 MB), two do not.
+    let rings = Scene::example("rubber_rings").unwrap();
+    let e = Scene::parse_within(&rings.to_toml(), "rings.toml", 80e6)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("specimen.dx_m") && e.contains("5.12e4"), "{e}");
+    let mut one = rings.clone();
+    one.bodies.clear();
+    Scene::parse_within(&one.to_toml(), "ring.toml", 80e6).unwrap();
     // The specimen's own ring fields are named there.
     let mut s = base.clone();
     s.specimen.inner_diameter_m = Some(0.0);
