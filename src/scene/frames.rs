@@ -6,7 +6,7 @@ use super::validate::Built;
 use crate::failure::FailureMode;
 use crate::loading::Sample;
 use crate::report::{
-    Decorations, MapView, material_colour, mode_colour, mode_legend, particle_map,
+    Decorations, MapView, Rgb, material_colour, mode_colour, mode_legend, particle_map,
 };
 use crate::simulation::SimulationView;
 use crate::vtk::{Collection, Frame};
@@ -60,7 +60,8 @@ impl<'a> Frames<'a> {
             );
             let view = covering(&self.view, sim.positions());
             let ids = sim.material_ids();
-            let img = match sim.failure_modes() {
+            let intact;
+            let (legend, colour): (_, Box<dyn Fn(usize) -> Rgb>) = match sim.failure_modes() {
                 // Nothing can fail and there are several materials (regions, bodies): colour
                 // by material.
                 None if ids.iter().any(|&m| m != 0) => {
@@ -78,32 +79,29 @@ impl<'a> Frames<'a> {
                             )
                         })
                         .collect();
-                    particle_map(
-                        sim.positions(),
-                        &view,
-                        &title,
-                        &Decorations {
-                            legend,
-                            ..Decorations::default()
-                        },
-                        |i| material_colour(ids[i]),
-                    )
+                    (legend, Box::new(|i| material_colour(ids[i])))
                 }
                 modes => {
-                    let intact = vec![FailureMode::Intact; sim.len()];
-                    let modes = modes.unwrap_or(&intact);
-                    particle_map(
-                        sim.positions(),
-                        &view,
-                        &title,
-                        &Decorations {
-                            legend: mode_legend(modes),
-                            ..Decorations::default()
-                        },
-                        |i| mode_colour(modes[i]),
-                    )
+                    let modes = match modes {
+                        Some(m) => m,
+                        None => {
+                            intact = vec![FailureMode::Intact; sim.len()];
+                            &intact
+                        }
+                    };
+                    (mode_legend(modes), Box::new(|i| mode_colour(modes[i])))
                 }
             };
+            let img = particle_map(
+                sim.positions(),
+                &view,
+                &title,
+                &Decorations {
+                    legend,
+                    ..Decorations::default()
+                },
+                colour,
+            );
             let path = frames_dir.join(format!("crack_{step:09}.png"));
             img.save(&path).map_err(|e| (path.clone(), e))?;
         }
