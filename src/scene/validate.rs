@@ -173,9 +173,9 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     for (k, b) in scene.bodies.iter().enumerate() {
         materials.push(overridden(scene, &format!("bodies[{k}]"), &b.into(), dx)?);
     }
-    let (materials, region_bands): (Vec<_>, Vec<_>) = materials.into_iter().unzip();
+    let (materials, own_bands): (Vec<_>, Vec<_>) = materials.into_iter().unzip();
     let crack_bands: Vec<Option<CrackBand>> =
-        std::iter::once(crack_band).chain(region_bands).collect();
+        std::iter::once(crack_band).chain(own_bands).collect();
     let crack_bands = if crack_bands.iter().all(Option::is_none) {
         Vec::new()
     } else {
@@ -601,13 +601,13 @@ fn overridden(
         f.tensile_strength_pa = r.tensile_strength_pa.or(f.tensile_strength_pa);
         strength_of(&f).map_err(rename)?
     };
-    // The region's own band (its G_f, or the scene's, with its own E and σ_t).
+    // Its own band (its G_f, or the scene's, with its own E and σ_t).
     let band = match r
         .fracture_energy_j_m2
         .or(scene.failure.fracture_energy_j_m2)
     {
-        // A band that would snap back with the region's own E and σ_t is refused at the
-        // region's G_f, the value to give (the message says the smallest that would do).
+        // A band that would snap back with the region's or body's own E and σ_t is refused at
+        // its G_f, the value to give (the message says the smallest that would do).
         Some(g) => {
             let at = format!("{field}.fracture_energy_j_m2");
             Some(band_of(scene, g, &at, &rk, strength.as_ref(), dx)?)
