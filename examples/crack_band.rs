@@ -22,9 +22,9 @@ fn main() -> iksph::Result<()> {
     let f = Flags::parse();
     let e = iksph::paper::paper_rock().youngs_modulus();
     println!(
-        "| Δx [mm] | h_b / Δx | particles | energy per ligament [J/m²] | / G_f | failed | softening | seconds |"
+        "| Δx [mm] | h_b / Δx | particles | energy per ligament [J/m²] | / G_f | crack length [mm] | energy per crack length / G_f | diffuse | failed | softening | seconds |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for band_width in [1.0, CrackBand::DEFAULT_BAND_WIDTH_OVER_DX] {
         for dx in [1e-3, 0.5e-3, 0.25e-3] {
             let band = CrackBand::new(f.fracture_energy, e, band_width)?;
@@ -35,11 +35,15 @@ fn main() -> iksph::Result<()> {
             }
             .run()?;
             println!(
-                "| {:.2} | {band_width} | {} | {:.2} | {:.3} | {} | {} | {:.1} |",
+                "| {:.2} | {band_width} | {} | {:.2} | {:.3} | {:.2} | {} | {:.1} % | {} | {} | {:.1} |",
                 dx * 1e3,
                 o.particles,
                 o.energy_per_ligament,
                 o.energy_per_ligament / f.fracture_energy,
+                o.crack_length * 1e3,
+                o.energy_per_crack_length
+                    .map_or("–".into(), |g| format!("{:.3}", g / f.fracture_energy)),
+                100.0 * o.diffuse_share,
                 o.failed,
                 o.softening,
                 o.seconds

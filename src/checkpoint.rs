@@ -33,10 +33,10 @@ use std::path::{Path, PathBuf};
 /// First eight bytes of every checkpoint file.
 pub const MAGIC: &[u8; 8] = b"IKSPHCKP";
 /// The format version this build writes and reads. Bumped whenever the payload layout changes
-/// (4: the crack band's softening records and damage, samples carry the fracture energy;
+/// (5: snapshots carry each particle's dissipated energy; 4: the crack band's softening records and damage, samples carry the fracture energy;
 /// 3: samples carry the lateral strain; 2: the postcard payload of iksph 0.2; 1 was a
 /// hand-written encoding).
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Header bytes before the payload.
 const HEADER: usize = 24;
 /// Checksum bytes after the payload.

@@ -318,6 +318,10 @@ pub struct Snapshot {
     pub modes: Vec<FailureMode>,
     /// Maximum in-plane principal stress \[Pa\] (tension-positive).
     pub sigma_max: Vec<f64>,
+    /// Energy each particle's crack band has dissipated \[J per m of thickness\]
+    /// ([`Simulation::fracture_dissipation_by_particle`](crate::Simulation::fracture_dissipation_by_particle));
+    /// empty without a crack band.
+    pub dissipated: Vec<f64>,
 }
 
 /// The first particle to fail.
@@ -426,6 +430,7 @@ pub fn snapshot(sim: &dyn SimulationView, label: &str, sample: Sample) -> Snapsh
         sigma_max: (0..sim.len())
             .map(|i| sim.stress(i).principal().major)
             .collect(),
+        dissipated: sim.fracture_dissipation_by_particle(),
     }
 }
 
@@ -613,11 +618,12 @@ impl Loading {
             ));
         }
         let n = r.particles;
-        let short = r
-            .snapshots
-            .iter()
-            .chain(&self.peak_snapshot)
-            .find(|s| s.positions.len() != n || s.modes.len() != n || s.sigma_max.len() != n);
+        let short = r.snapshots.iter().chain(&self.peak_snapshot).find(|s| {
+            s.positions.len() != n
+                || s.modes.len() != n
+                || s.sigma_max.len() != n
+                || !(s.dissipated.is_empty() || s.dissipated.len() == n)
+        });
         match short {
             Some(s) => Err(format!(
                 "snapshot {:?} does not hold {n} particles",

@@ -1,13 +1,15 @@
 //! The crack band's energy check (issue 16): a notched bar pulled apart until it has separated,
 //! and the energy the band dissipated per unit ligament against G_f.
 
+use crate::cracks::{CrackOptions, FailureMap, StageEnergy, analyse};
 use crate::damage::CrackBand;
 use crate::effects::{ArtificialViscosity, PrescribedVelocity};
 use crate::error::Result;
 use crate::fissure::{Fissure, Pdsm, PdsmAction};
+use crate::loading::{Record, Sample, snapshot};
 use crate::material::Material;
 use crate::math::Vector;
-use crate::simulation::Simulation;
+use crate::simulation::{Simulation, SimulationView};
 use crate::specimen::Specimen;
 use serde::Serialize;
 use std::time::Instant;
@@ -39,6 +41,14 @@ pub struct NotchedBar {
 pub struct BarOutcome {
     /// Energy the band dissipated per unit ligament \[J/m²\].
     pub energy_per_ligament: f64,
+    /// The crack analytics' energy of the cracks per unit crack length \[J/m²\]
+    /// ([`StageEnergy::per_crack_length`]): the same against the crack as measured, not the
+    /// nominal ligament; `None` without a band or a crack.
+    pub energy_per_crack_length: Option<f64>,
+    /// The crack length the analytics measure \[m\] (the ligament is 8 mm).
+    pub crack_length: f64,
+    /// The share of the dissipated energy in no crack's fringe (0 without a band).
+    pub diffuse_share: f64,
     /// Mean σ_xx across the ligament (within 2 Δx of it) at the end \[Pa\].
     pub sigma_mid: f64,
     /// Failed particles at the end.
@@ -114,11 +124,17 @@ impl NotchedBar {
             .filter(|&i| (sim.initial_positions()[i].x - 0.5 * l).abs() < 2.0 * dx)
             .collect();
         let sigma_mid = mid.iter().map(|&i| sim.stress(i).xx).sum::<f64>() / mid.len() as f64;
+        let energy = crack_energy(&sim, notch);
         let failed = sim
             .failure_modes()
             .map_or(0, |m| m.iter().filter(|m| m.is_failed()).count());
         Ok(BarOutcome {
             energy_per_ligament: sim.fracture_dissipation() / (w - Self::NOTCH),
+            energy_per_crack_length: energy.and_then(|e| e.per_crack_length()),
+            crack_length: energy.map_or(0.0, |e| e.crack_length_m),
+            diffuse_share: energy
+                .filter(|e| e.total_j_per_m > 0.0)
+                .map_or(0.0, |e| e.diffuse_j_per_m / e.total_j_per_m),
             sigma_mid,
             failed,
             softening: sim
@@ -130,4 +146,23 @@ impl NotchedBar {
             seconds: clock.elapsed().as_secs_f64(),
         })
     }
+}
+
+/// The crack analytics' split of the dissipated energy of `sim` now (one end-of-run stage);
+/// `None` without a crack band.
+fn crack_energy(sim: &dyn SimulationView, notch: Fissure) -> Option<StageEnergy> {
+    let map = FailureMap::of(sim)?;
+    let sample = Sample {
+        step: sim.steps(),
+        time: sim.time(),
+        fracture_energy: sim.fracture_dissipation(),
+        ..Sample::default()
+    };
+    let record = Record {
+        samples: vec![sample],
+        snapshots: vec![snapshot(sim, "end", sample)],
+        particles: sim.len(),
+        ..Record::default()
+    };
+    analyse(&map, &[notch], &record, &CrackOptions::default(), false).stages[0].energy
 }

@@ -31,6 +31,10 @@
 //!   and, for the wing as grown, at the peak (the particles failed by the peak that connect to
 //!   the tip's zone); its length the geodesic distance from the tip to the farthest particle of
 //!   its crack (at the end, at the peak and when the load first reached 90 % of the peak).
+//! - Under a crack band, a crack's **energy** is what its particles and its softening fringe
+//!   (the softening particles whose nearest crack particle within 2h is its) dissipated by the
+//!   stage; per unit crack length it is the energy per unit crack area to set against G_f
+//!   ([`StageEnergy`]). What is in no crack's fringe is diffuse.
 //! - Two flaws (or a flaw and a face) **coalesce** at the first sample at which one crack touches
 //!   both; the bridge is the geodesic path through that crack between the two, tensile (≥ 70 % of
 //!   its particles failed in tension), shear (≤ 30 %) or mixed.
@@ -61,12 +65,14 @@
 //! assert!((crack.orientation_deg.abs() - 90.0).abs() < 1.0); // horizontal
 //! ```
 
+mod energy;
 mod features;
 mod graph;
 mod measure;
 mod paths;
 mod thresholds;
 
+pub use energy::StageEnergy;
 pub use features::{Face, Feature};
 pub use paths::connects;
 pub use thresholds::{Thresholds, thresholds};
@@ -207,6 +213,10 @@ pub struct Crack {
     pub touches: Vec<Feature>,
     /// The sample by which it appeared.
     pub appeared: Option<Sample>,
+    /// Energy the crack band dissipated in it and its softening fringe \[J/m\]
+    /// ([`StageEnergy`]); `None` where the stage's snapshot holds no dissipated
+    /// energies (no crack band, or no snapshot at that time).
+    pub fracture_energy_j_per_m: Option<f64>,
 }
 
 /// What grew from one flaw tip.
@@ -286,6 +296,8 @@ pub struct Stage {
     pub sample: Sample,
     /// The cracks then.
     pub cracks: Vec<Crack>,
+    /// Where the crack band's energy went by then; `None` without a crack band.
+    pub energy: Option<StageEnergy>,
 }
 
 /// One point of a crack's growth history: the particles of the (final) crack failed by a
@@ -466,6 +478,7 @@ pub fn analyse(
             blob: s.length < opts.blob_aspect * s.width,
             touches: f.touches(set),
             appeared: sample_at(samples, appeared[c]),
+            fracture_energy_j_per_m: None,
         }
     };
     let mut cracks: Vec<Crack> = finals
@@ -478,19 +491,34 @@ pub fn analyse(
         .snapshots
         .iter()
         .map(|snap| {
-            let mut cs: Vec<Crack> = f
-                .components(snap.sample.time, opts.min_size)
-                .iter()
-                .map(|set| crack(set, owner[set[0]]))
-                .collect();
+            let sets = f.components(snap.sample.time, opts.min_size);
+            let mut cs: Vec<Crack> = sets.iter().map(|set| crack(set, owner[set[0]])).collect();
+            let energy = (snap.dissipated.len() == map.positions.len())
+                .then(|| stage_energy(&f, &snap.dissipated, &sets, &mut cs));
             cs.sort_by(|a, b| a.id.cmp(&b.id).then(b.particles.cmp(&a.particles)));
             Stage {
                 label: snap.label.clone(),
                 sample: snap.sample,
                 cracks: cs,
+                energy,
             }
         })
-        .collect();
+        .collect::<Vec<Stage>>();
+    // The cracks at the end have the energies of a stage that holds every failure.
+    let last_failure = f.index.last().map_or(f64::NEG_INFINITY, |&i| map.times[i]);
+    if let Some(end) = stages
+        .iter()
+        .rev()
+        .find(|s| s.energy.is_some() && s.sample.time >= last_failure)
+    {
+        for c in &mut cracks {
+            c.fracture_energy_j_per_m = end
+                .cracks
+                .iter()
+                .find(|e| e.id == c.id && e.particles == c.particles)
+                .and_then(|e| e.fracture_energy_j_per_m);
+        }
+    }
     // Growth: the members of each final crack are in failure-time order (`Failed::index`), so
     // the particles failed by a sample are a prefix of its set.
     let mut growth = Vec::new();
@@ -523,6 +551,39 @@ pub fn analyse(
         thresholds: curve_thresholds.then(|| thresholds(samples, record.peak)),
         growth,
     }
+}
+
+/// Split `dissipated` between the stage's `sets` (indices into the failed set; `cracks` their
+/// cracks, in the same order, which get their energies) and the rest.
+fn stage_energy(
+    f: &Failed<'_>,
+    dissipated: &[f64],
+    sets: &[Vec<usize>],
+    cracks: &mut [Crack],
+) -> StageEnergy {
+    let particles: Vec<Vec<usize>> = sets
+        .iter()
+        .map(|set| set.iter().map(|&k| f.index[k]).collect())
+        .collect();
+    let (per_set, diffuse) =
+        energy::attribute(f.map.positions, dissipated, &particles, 2.0 * f.map.h);
+    let mut e = StageEnergy {
+        total_j_per_m: dissipated.iter().sum(),
+        cracks_j_per_m: 0.0,
+        crack_length_m: 0.0,
+        blobs_j_per_m: 0.0,
+        diffuse_j_per_m: diffuse,
+    };
+    for (c, &w) in cracks.iter_mut().zip(&per_set) {
+        c.fracture_energy_j_per_m = Some(w);
+        if c.blob {
+            e.blobs_j_per_m += w;
+        } else {
+            e.cracks_j_per_m += w;
+            e.crack_length_m += c.length_m;
+        }
+    }
+    e
 }
 
 /// The time each final crack first had `min` connected particles: particles join in failure

@@ -329,7 +329,7 @@ pub fn write_stress_map(
 /// `cracks.csv`: one row per crack per stage.
 pub fn write_cracks(dir: &Path, cracks: &CrackReport) -> std::io::Result<PathBuf> {
     let mut s = String::from(
-        "stage,step,time_s,stress,crack,particles,tensile,shear,length_m,width_dx,orientation_deg,centroid_x_m,centroid_y_m,end1_x_m,end1_y_m,end2_x_m,end2_y_m,blob,appeared_step,appeared_stress,touches\n",
+        "stage,step,time_s,stress,crack,particles,tensile,shear,length_m,width_dx,orientation_deg,centroid_x_m,centroid_y_m,end1_x_m,end1_y_m,end2_x_m,end2_y_m,blob,appeared_step,appeared_stress,touches,fracture_energy_j_per_m\n",
     );
     for stage in &cracks.stages {
         for c in &stage.cracks {
@@ -338,7 +338,7 @@ pub fn write_cracks(dir: &Path, cracks: &CrackReport) -> std::io::Result<PathBuf
                 (a.step.to_string(), format!("{:.6e}", a.stress))
             });
             s.push_str(&format!(
-                "{},{},{:.6e},{:.6e},{},{},{},{},{:.6e},{:.4},{:.2},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{}\n",
+                "{},{},{:.6e},{:.6e},{},{},{},{},{:.6e},{:.4},{:.2},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{}\n",
                 stage.label,
                 stage.sample.step,
                 stage.sample.time,
@@ -359,7 +359,9 @@ pub fn write_cracks(dir: &Path, cracks: &CrackReport) -> std::io::Result<PathBuf
                 c.blob,
                 a_step,
                 a_stress,
-                touches.join(" ")
+                touches.join(" "),
+                c.fracture_energy_j_per_m
+                    .map_or(String::new(), |e| format!("{e:.6e}"))
             ));
         }
     }
@@ -381,6 +383,27 @@ pub fn write_crack_growth(dir: &Path, cracks: &CrackReport) -> std::io::Result<P
     let p = dir.join("crack_growth.csv");
     write_atomic(&p, s.as_bytes())?;
     Ok(p)
+}
+
+/// Each stage's label, step, load and [`StageEnergy`](crate::cracks::StageEnergy) with its
+/// energy per unit crack length \[J/m²\] (stages without a crack band left out).
+fn stage_energies(c: &CrackReport) -> Vec<serde_json::Value> {
+    c.stages
+        .iter()
+        .filter_map(|s| {
+            let e = s.energy?;
+            let mut v = serde_json::to_value(e).ok()?;
+            let o = v.as_object_mut()?;
+            o.insert("stage".into(), s.label.clone().into());
+            o.insert("step".into(), s.sample.step.into());
+            o.insert("load".into(), s.sample.stress.into());
+            o.insert(
+                "per_crack_length_j_per_m2".into(),
+                e.per_crack_length().into(),
+            );
+            Some(v)
+        })
+        .collect()
 }
 
 /// `summary.json`: the record's numbers, the crack analytics and the `extra` fields.
@@ -419,6 +442,7 @@ pub fn write_summary(dir: &Path, report: &Report<'_>, extra: Extra) -> std::io::
             ("tips", serde_json::to_value(&c.tips)),
             ("coalescence", serde_json::to_value(&c.coalescence)),
             ("thresholds", serde_json::to_value(c.thresholds)),
+            ("stage_energies", serde_json::to_value(stage_energies(c))),
         ] {
             summary.insert(key.into(), value.unwrap_or_default());
         }

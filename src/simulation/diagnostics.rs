@@ -200,15 +200,25 @@ where
     /// and V_i = m_i/ρ_i; divided by a crack length it is the energy per unit crack area to set
     /// against G_f. 0 without a crack band.
     pub fn fracture_dissipation(&self) -> f64 {
-        self.fr
-            .softening
-            .iter()
-            .enumerate()
-            .filter_map(|(i, s)| {
-                let cb = self.band_of(i)?;
-                Some(self.de.mass[i] / self.st.density[i] * cb.dissipated_of(s, self.dx))
-            })
+        (0..self.fr.softening.len())
+            .filter_map(|i| self.dissipated_by(i))
             .sum()
+    }
+    /// The energy each particle's crack band has dissipated so far, `V_i g(κ_i)` \[J per m of
+    /// thickness\] (0 where no band acts on the particle); it sums to
+    /// [`Self::fracture_dissipation`]. Empty without a crack band. The crack analytics split it
+    /// between the cracks and the rest ([`crate::cracks::StageEnergy`]).
+    pub fn fracture_dissipation_by_particle(&self) -> Vec<f64> {
+        (0..self.fr.softening.len())
+            .map(|i| self.dissipated_by(i).unwrap_or(0.0))
+            .collect()
+    }
+    /// `V_i g(κ_i)` of particle i; `None` where no crack band acts on it.
+    fn dissipated_by(&self, i: usize) -> Option<f64> {
+        let cb = self.band_of(i)?;
+        Some(
+            self.de.mass[i] / self.st.density[i] * cb.dissipated_of(&self.fr.softening[i], self.dx),
+        )
     }
     /// Mark particle i as failed in `mode` now (e.g. a hand-made pre-existing crack); ignored
     /// when the simulation holds no failure state (see [`Self::failure_modes`]: flag particles

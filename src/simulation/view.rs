@@ -70,6 +70,9 @@ pub trait SimulationView: Send {
     fn damage(&self) -> Option<&[f64]>;
     /// Energy the crack band has dissipated \[J/m\] ([`Simulation::fracture_dissipation`]).
     fn fracture_dissipation(&self) -> f64;
+    /// The energy each particle's crack band has dissipated \[J/m\], empty without a band
+    /// ([`Simulation::fracture_dissipation_by_particle`]).
+    fn fracture_dissipation_by_particle(&self) -> Vec<f64>;
     /// Pressure of particle i \[Pa\].
     fn pressure(&self, i: usize) -> f64;
     /// Total stress of particle i as it enters the pair sums \[Pa\] ([`Simulation::stress`]).
@@ -142,6 +145,9 @@ where
     }
     fn fracture_dissipation(&self) -> f64 {
         Simulation::fracture_dissipation(self)
+    }
+    fn fracture_dissipation_by_particle(&self) -> Vec<f64> {
+        Simulation::fracture_dissipation_by_particle(self)
     }
     fn failure_modes(&self) -> Option<&[FailureMode]> {
         Simulation::failure_modes(self)

@@ -28,7 +28,10 @@ fn band(g_f: f64) -> CrackBand {
 
 /// Mesh objectivity of the dissipated energy: at Δx = 1, 0.5 and 0.25 mm the separated bar has
 /// dissipated G_f per unit ligament within 20 % (with the default band of 2 Δx), the three
-/// within 5 % of each other; and four times G_f dissipates four times the energy.
+/// within 5 % of each other; and four times G_f dissipates four times the energy. The crack
+/// analytics find one crack across the ligament (its measured length within 20 % of the 8 mm),
+/// give it and its fringe more than 95 % of the energy, and read G_f per unit measured crack
+/// length within 10 % (1.00 / 1.03 / … at the three spacings).
 #[test]
 fn the_crack_band_dissipates_g_f_per_ligament_at_every_resolution() {
     let g_f = 5.0;
@@ -50,6 +53,17 @@ fn the_crack_band_dissipates_g_f_per_ligament_at_every_resolution() {
         assert!(
             r.failed > 0 && r.softening > 0,
             "Δx {dx}: it softened and failed"
+        );
+        assert!(
+            (r.crack_length / 8e-3 - 1.0).abs() < 0.2,
+            "Δx {dx}: a crack of {} m across the 8 mm ligament",
+            r.crack_length
+        );
+        let per_length = r.energy_per_crack_length.expect("a crack with a band");
+        assert!(
+            (per_length / g_f - 1.0).abs() < 0.1 && r.diffuse_share < 0.05,
+            "Δx {dx}: {per_length} J/m² per unit crack length against G_f = {g_f}, {} diffuse",
+            r.diffuse_share
         );
     }
     let e: Vec<f64> = runs.iter().map(|r| r.energy_per_ligament).collect();

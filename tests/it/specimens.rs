@@ -133,8 +133,15 @@ fn brazilian_disc_splits_along_the_loaded_diameter() {
 }
 
 fn run_flawed(test: &Compression) -> (Record, Vec<(Vector, FailureMode)>, CrackReport) {
+    run_flawed_with(test, &opts())
+}
+
+fn run_flawed_with(
+    test: &Compression,
+    opts: &LoadingOptions,
+) -> (Record, Vec<(Vector, FailureMode)>, CrackReport) {
     let (mut sim, _) = test.build().unwrap();
-    let rec = test.run(&mut sim, &opts(), &mut |_| {}).unwrap();
+    let rec = test.run(&mut sim, opts, &mut |_| {}).unwrap();
     let f = failed(sim.failure_modes().unwrap(), sim.initial_positions());
     let report = cracks_of(&sim, &test.fissures, &rec);
     (rec, f, report)
@@ -145,7 +152,12 @@ fn single_flaw_grows_tensile_wings_parallel_to_the_load() {
     let test = Compression::single_flaw(1.25e-3);
     let h = 1.2 * test.dx;
     let flaw = test.fissures[0];
-    let (rec, f, report) = run_flawed(&test);
+    // With the snapshots: the stages' energies.
+    let with_snapshots = LoadingOptions {
+        snapshots: true,
+        ..opts()
+    };
+    let (rec, f, report) = run_flawed_with(&test, &with_snapshots);
     // Each tip gets a crack, initiated below the peak.
     for tip in &report.tips {
         println!("tip {}.{}: {tip:?}", tip.fissure, tip.end);
@@ -203,6 +215,49 @@ fn single_flaw_grows_tensile_wings_parallel_to_the_load() {
     );
     assert!(au.abs() < 20.0 && al.abs() < 20.0, "wings at {au}° / {al}°");
     assert!(rec.peak_sample().stress < 0.8 * test.strength.uniaxial_compressive_strength());
+    // The crack band's energy at each stage: split without loss between the cracks, the blobs
+    // and the diffuse rest, summing to the sample's dissipated energy; at the end the cracks
+    // hold most of it, at an energy per unit crack length of the order of G_f (1.4–2.2 G_f
+    // at 0.42–1.25 mm in docs/fracture.md: cracks wider than the band dissipate more).
+    let g_f = test
+        .crack_band
+        .expect("the specimens' crack band")
+        .fracture_energy();
+    for stage in &report.stages {
+        let e = stage.energy.expect("a stage with a crack band");
+        let split = e.cracks_j_per_m + e.blobs_j_per_m + e.diffuse_j_per_m;
+        println!(
+            "{}: {e:?}, {:?} G_f",
+            stage.label,
+            e.per_crack_length().map(|g| g / g_f)
+        );
+        assert!((split - e.total_j_per_m).abs() <= 1e-12 * e.total_j_per_m.max(1e-30));
+        let sampled = stage.sample.fracture_energy;
+        assert!((e.total_j_per_m - sampled).abs() <= 1e-12 * sampled.max(1e-30));
+        let cracks: f64 = stage
+            .cracks
+            .iter()
+            .filter_map(|c| c.fracture_energy_j_per_m)
+            .sum();
+        assert!((cracks - e.cracks_j_per_m - e.blobs_j_per_m).abs() <= 1e-12 * split.max(1e-30));
+    }
+    assert_eq!(
+        report.stages.len(),
+        4,
+        "first failure, peak, post-peak, end"
+    );
+    let end = report.stages.last().unwrap().energy.unwrap();
+    let per_length = end.per_crack_length().unwrap() / g_f;
+    assert!(
+        end.cracks_j_per_m > 0.8 * end.total_j_per_m && (0.8..2.5).contains(&per_length),
+        "at the end {end:?}: {per_length} G_f per unit crack length"
+    );
+    assert!(
+        report
+            .cracks
+            .iter()
+            .all(|c| c.fracture_energy_j_per_m.is_some())
+    );
 }
 
 /// Is there a path of failed particles (steps ≤ 1.5 Δx) from near `a` to near `b`?
