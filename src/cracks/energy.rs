@@ -5,11 +5,12 @@
 //! failed ones the cracks are made of. Each particle's dissipated energy
 //! ([`Snapshot::dissipated`](crate::loading::Snapshot::dissipated)) goes to
 //! - the crack it belongs to, when it is failed and part of a crack;
-//! - else the crack of the nearest crack particle within the fringe radius (2h, the kernel's
-//!   support: the particles a crack's pairs reach), nearest by reference position, ties to the
-//!   lower particle index;
-//! - else nowhere: the **diffuse** part (softening far from every crack, and failed sets
-//!   below the crack size).
+//! - else (a softening particle, or a failed one in a set below the crack size) the crack of
+//!   the nearest crack particle within the fringe radius (2h, the kernel's support: the
+//!   particles a crack's pairs reach), nearest by reference position, ties to the lower
+//!   particle index;
+//! - else nowhere: the **diffuse** part (softening particles and small failed sets farther
+//!   than 2h from every crack).
 
 use super::graph::neighbours;
 use crate::math::Vector;
@@ -29,8 +30,8 @@ pub struct StageEnergy {
     pub crack_length_m: f64,
     /// By the blobs, with their fringes \[J/m\].
     pub blobs_j_per_m: f64,
-    /// Elsewhere \[J/m\]: the particles softening farther than the fringe radius from every
-    /// crack, and failed sets below the crack size.
+    /// Elsewhere \[J/m\]: the softening particles, and the failed ones in sets below the crack
+    /// size, farther than the fringe radius from every crack.
     pub diffuse_j_per_m: f64,
 }
 
