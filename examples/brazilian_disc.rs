@@ -7,7 +7,7 @@
 //!
 //! Flags: `--dx <m>`, `--rate <m/s>` (platen closing speed), `--coupling degrade|pair|row`,
 //! `--packing square|hexagonal|jittered|relaxed` (with `--jitter-fraction <f>`, `--jitter-seed <n>`),
-//! `--shielding`, `--residual-friction <μ_r>`, `--out <dir>`, `--quiet`; the example runs the disc's scene through the same path
+//! `--shielding`, `--nonlocal`, `--residual-friction <μ_r>`, `--out <dir>`, `--quiet`; the example runs the disc's scene through the same path
 //! as `iksph run` and writes the same files, then prints the checks of PHYSICS.md C5.
 //!
 //! What the flags cost and buy (docs/accuracy-cost.md): `--dx 1e-3` is ≈ 6× faster than the

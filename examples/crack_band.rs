@@ -2,7 +2,7 @@
 //! spacings and two band widths, against the fracture energy G_f — what the dissipated energy
 //! per unit crack depends on, and what each resolution costs.
 //!
-//! Run: `cargo run --release --example crack_band [-- --fracture-energy 5 --shielding]`
+//! Run: `cargo run --release --example crack_band [-- --fracture-energy 5 --shielding --nonlocal]`
 use clap::Parser;
 use iksph::accuracy::NotchedBar;
 use iksph::damage::CrackBand;
@@ -16,6 +16,9 @@ struct Flags {
     /// With the three-point crack shielding (`Builder::crack_shielding`).
     #[arg(long)]
     shielding: bool,
+    /// With the nonlocal failure check (`Builder::nonlocal_failure`).
+    #[arg(long)]
+    nonlocal: bool,
 }
 
 fn main() -> iksph::Result<()> {
@@ -32,6 +35,7 @@ fn main() -> iksph::Result<()> {
                 dx,
                 band: Some(band),
                 shielding: f.shielding,
+                nonlocal: f.nonlocal,
             }
             .run()?;
             println!(

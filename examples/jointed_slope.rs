@@ -14,7 +14,7 @@
 //! and the max-principal-stress map (like Fig. 11b).
 //!
 //! Flags: `--dx <m>`, `--rate <1/s>` (overload rate λ), `--coupling degrade|pair|row`, `--packing
-//! square|hexagonal|jittered|relaxed` (with `--jitter-fraction <f>`, `--jitter-seed <n>`), `--shielding`,
+//! square|hexagonal|jittered|relaxed` (with `--jitter-fraction <f>`, `--jitter-seed <n>`), `--shielding`, `--nonlocal`,
 //! `--residual-friction <μ_r>`,
 //! `--out <dir>`, `--quiet`; the example runs the slope's scene through the same path as `iksph
 //! run` and writes the same files.

@@ -34,6 +34,9 @@ pub struct Flags {
     /// Three-point crack shielding (`[failure] shielding = true`).
     #[arg(long)]
     pub shielding: bool,
+    /// Check the criterion on the kernel-averaged stress (`[failure] nonlocal = true`).
+    #[arg(long)]
+    pub nonlocal: bool,
     /// Coulomb friction μ_r of failed particles (`[failure] residual_friction`).
     #[arg(long)]
     pub residual_friction: Option<f64>,
@@ -69,6 +72,7 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     scene.specimen.jitter_fraction = flags.jitter_fraction.or(scene.specimen.jitter_fraction);
     scene.specimen.jitter_seed = flags.jitter_seed.or(scene.specimen.jitter_seed);
     scene.failure.shielding |= flags.shielding;
+    scene.failure.nonlocal |= flags.nonlocal;
     if flags.residual_friction.is_some() {
         scene.failure.residual_friction = flags.residual_friction;
     }

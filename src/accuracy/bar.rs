@@ -23,7 +23,9 @@ use std::time::Instant;
 /// use iksph::accuracy::NotchedBar;
 /// use iksph::damage::CrackBand;
 /// let band = CrackBand::new(5.0, 17e9, 2.0).unwrap();
-/// let o = NotchedBar { dx: 1e-3, band: Some(band), shielding: false }.run().unwrap();
+/// let o = NotchedBar { dx: 1e-3, band: Some(band), shielding: false, nonlocal: false }
+///     .run()
+///     .unwrap();
 /// println!("{:.2} J/m² per unit ligament", o.energy_per_ligament);
 /// ```
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -34,6 +36,8 @@ pub struct NotchedBar {
     pub band: Option<CrackBand>,
     /// Three-point crack shielding (`Builder::crack_shielding`).
     pub shielding: bool,
+    /// The nonlocal failure check (`Builder::nonlocal_failure`).
+    pub nonlocal: bool,
 }
 
 /// What the pulled bar did.
@@ -112,6 +116,7 @@ impl NotchedBar {
                     .with_failure(crate::paper::paper_strength()),
             )
             .crack_shielding(self.shielding)
+            .nonlocal_failure(self.nonlocal)
             .effects((pull, ArtificialViscosity::new(0.3, 0.3)?));
         let b = match self.band {
             Some(band) => b.crack_band(band),

@@ -475,10 +475,28 @@ where
                     // fails at once. A softening particle that the criterion reports in the other
                     // mode fails at once in that mode; so does one whose measure at the onset is
                     // not positive (a custom criterion's verdict with nothing to soften from).
-                    let tau = 0.5 * (principal.major - principal.minor);
+                    // The softening follows the particle's own stress: with the nonlocal check
+                    // the average decides when it starts (and the mode), not how far it goes, so
+                    // a band h_b wide still dissipates G_f (docs/fracture.md, "The relaxed
+                    // packing's strength").
+                    let own_stress = if this.nonlocal_failure {
+                        s.total(this.pressure_now(i)).principal()
+                    } else {
+                        principal
+                    };
+                    let tau = 0.5 * (own_stress.major - own_stress.minor);
+                    if this.nonlocal_failure
+                        && sf.onset == 0.0
+                        && new == FailureMode::Tensile
+                        && own_stress.major <= 0.0
+                    {
+                        // The average is in tension, the particle is not: nothing to soften
+                        // from yet, so it waits (rather than failing at once).
+                        new = FailureMode::Intact;
+                    }
                     if sf.onset == 0.0 {
-                        if new == FailureMode::Tensile && principal.major > 0.0 {
-                            sf.onset = principal.major;
+                        if new == FailureMode::Tensile && own_stress.major > 0.0 {
+                            sf.onset = own_stress.major;
                         } else if new == FailureMode::Shear
                             && tau > 0.0
                             && cb.shear_fracture_energy().is_some()
@@ -493,7 +511,7 @@ where
                         (FailureMode::Tensile, FailureMode::Shear)
                     };
                     if sf.onset > 0.0 && new != other {
-                        let measure = if sf.shear { tau } else { principal.major };
+                        let measure = if sf.shear { tau } else { own_stress.major };
                         sf.peak = sf.peak.max(measure).max(sf.onset);
                         *d = cb.damage_of(sf, this.dx);
                         new = if *d >= 1.0 { own } else { FailureMode::Intact };
@@ -547,7 +565,8 @@ where
     }
 
     /// The kernel average of the total stress (and pressure) of the intact particles in i's
-    /// neighbourhood, i included (`Builder::nonlocal_failure`): `Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`.
+    /// neighbourhood, i included (`Builder::nonlocal_failure`): `Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`
+    /// over the neighbours that are neither failed nor softening (D = 0), and not across a cut.
     fn averaged_stress(
         &self,
         i: usize,
@@ -557,9 +576,14 @@ where
         let (x, rho, mass) = (&self.st.position, &self.st.density, &self.de.mass);
         let w0 = self.kernel.w(0.0, self.h) * mass[i] / rho[i];
         let (mut s, mut p, mut wsum) = (total[i].0 * w0, total[i].1 * w0, w0);
+        // Softening neighbours are left out too: their stored (effective) stress grows as
+        // their crack opens, and averaged in it would start their neighbours softening — the
+        // damage would spread as a cloud (docs/fracture.md, "The relaxed packing's strength").
+        let damage = &self.fr.damage;
         for &j in self.nl.row(i) {
             let j = j as usize;
-            if mode[j].is_failed() || self.bond_cut(i, j) {
+            if mode[j].is_failed() || damage.get(j).is_some_and(|&d| d > 0.0) || self.bond_cut(i, j)
+            {
                 continue;
             }
             let w = self.kernel.w((x[i] - x[j]).length(), self.h) * mass[j] / rho[j];

@@ -7,6 +7,11 @@ use iksph::prelude::*;
 
 /// The notched bar (`accuracy::NotchedBar`) at `dx` with `band`, on `threads` threads.
 fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> BarOutcome {
+    pulled_bar_with(dx, band, threads, false)
+}
+
+/// [`pulled_bar`], with the nonlocal failure check where `nonlocal`.
+fn pulled_bar_with(dx: f64, band: Option<CrackBand>, threads: usize, nonlocal: bool) -> BarOutcome {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -16,6 +21,7 @@ fn pulled_bar(dx: f64, band: Option<CrackBand>, threads: usize) -> BarOutcome {
             dx,
             band,
             shielding: false,
+            nonlocal,
         }
         .run()
         .unwrap()
@@ -77,6 +83,37 @@ fn the_crack_band_dissipates_g_f_per_ligament_at_every_resolution() {
         (ratio / 4.0 - 1.0).abs() < 0.1,
         "4 G_f dissipates {ratio} ×"
     );
+}
+
+/// With the nonlocal failure check the kernel average decides when a particle starts to soften,
+/// its own stress how far it softens (`Builder::nonlocal_failure`), so the band still dissipates
+/// G_f per unit crack: at Δx = 1 and 0.5 mm one crack across the ligament, under 5 % of the
+/// energy diffuse, G_f per unit measured crack length within 10 % (measured 1.01 / 1.04 G_f,
+/// 0.4 / 1.5 % diffuse; when the average drove the softening too, specimen (1)'s damage spread
+/// as a cloud: docs/fracture.md, "The relaxed packing's strength").
+#[test]
+fn the_crack_band_keeps_g_f_with_the_nonlocal_check() {
+    let g_f = 5.0;
+    for dx in [1e-3, 0.5e-3] {
+        let r = pulled_bar_with(dx, Some(band(g_f)), 2, true);
+        let per_length = r.energy_per_crack_length.expect("a crack with a band");
+        println!(
+            "Δx {dx}: {per_length:.3} J/m² per unit crack length, {:.1} % diffuse, crack {:.2} mm",
+            100.0 * r.diffuse_share,
+            r.crack_length * 1e3
+        );
+        assert!(r.sigma_mid.abs() < 0.02 * 2e6, "Δx {dx}: separated");
+        assert!(
+            (r.crack_length / 8e-3 - 1.0).abs() < 0.2,
+            "Δx {dx}: crack of {} m",
+            r.crack_length
+        );
+        assert!(
+            (per_length / g_f - 1.0).abs() < 0.1 && r.diffuse_share < 0.05,
+            "Δx {dx}: {per_length} J/m² against G_f = {g_f}, {} diffuse",
+            r.diffuse_share
+        );
+    }
 }
 
 /// Without a crack band failure is instantaneous: nothing softens, nothing is dissipated by

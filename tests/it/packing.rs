@@ -377,11 +377,16 @@ fn run_specimen(name: &str, dx: f64, packing: &str, nonlocal: bool) -> serde_jso
         s.failure.fracture_energy_j_m2 = None;
         s.failure.band_width_dx = None;
     }
+    run_scene(&s)
+}
+
+/// Run `s` through the scene path; the summary the run writes.
+fn run_scene(s: &Scene) -> serde_json::Value {
     let text = s.to_toml();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     iksph::scene::run(
-        &s,
+        s,
         &text,
         "packing.toml",
         &iksph::scene::RunOptions::new(&out),
@@ -402,6 +407,46 @@ fn nonlocal_failure_keeps_the_intact_strength() {
     println!("intact UCS at 2.5 mm, nonlocal + corrected momentum: {b:.4e} Pa");
     assert!((b / 25.52e6 - 1.0).abs() < 0.05, "nonlocal UCS {b:e}");
     assert_eq!(v["first_failure"]["mode"], "Shear");
+}
+
+/// Why the relaxed packing's intact specimen is weak, and what cures it (docs/fracture.md,
+/// "The relaxed packing's strength"). The intact specimen fails at its first shear failure, so its
+/// UCS is the load at which the *most* loaded particle reaches the envelope. On the square
+/// lattice every interior particle carries the same stress; on the relaxed packing the
+/// particle-scale stress scatters (Mohr–Coulomb utilisation 3.5 % about its mean inside, at
+/// 1.25 mm), and its weakest link fails early: 2.5 mm, scene defaults (crack band, local check),
+/// seed 1, measured 21.996 against 24.186 MPa on the square lattice (−9.1 %; −10.8 % at 1.25 mm,
+/// −14.4 % at 0.625 mm). Checked on the kernel average (`[failure] nonlocal`, spread 0.3 %), the
+/// relaxed specimen reaches 24.021 MPa (−0.7 %; −1.3 % at 1.25 mm, −1.3 % at 0.625 mm).
+#[test]
+fn the_nonlocal_check_gives_the_relaxed_packing_its_intact_strength() {
+    let ucs = |packing, nonlocal| {
+        let mut s = Scene::example_at("intact_ucs", 2.5e-3).unwrap();
+        s.specimen.packing = packing;
+        if matches!(packing, iksph::scene::PackingKind::Relaxed) {
+            s.specimen.jitter_fraction = Some(0.05);
+            s.specimen.jitter_seed = Some(1);
+        }
+        s.failure.nonlocal = nonlocal;
+        let v = run_scene(&s);
+        assert_eq!(v["first_failure"]["mode"], "Shear");
+        v["peak_stress"].as_f64().unwrap()
+    };
+    use iksph::scene::PackingKind::{Relaxed, Square};
+    let square = ucs(Square, false);
+    let local = ucs(Relaxed, false);
+    let nonlocal = ucs(Relaxed, true);
+    println!(
+        "intact UCS at 2.5 mm: square {:.3} MPa, relaxed {:.3} (local check), {:.3} (nonlocal)",
+        square / 1e6,
+        local / 1e6,
+        nonlocal / 1e6
+    );
+    assert!(local < 0.94 * square, "the relaxed packing's weakest link");
+    assert!(
+        (nonlocal / square - 1.0).abs() < 0.03,
+        "nonlocal {nonlocal:e}"
+    );
 }
 
 /// Specimen (1) at `dx` on the square and the hexagonal packing (`nonlocal` as in
