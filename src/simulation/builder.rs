@@ -258,14 +258,14 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// Nonlocal failure check (issue 16): the failure criterion sees the kernel average of the
     /// total stress over the intact neighbours instead of the particle's own,
     /// `σ̄_i = Σ_j V_j σ_j W_ij / Σ_j V_j W_ij` (j ∈ {i} ∪ N(i), neither failed nor softening,
-    /// not across a cut; the
-    /// averaging radius is the kernel's support 2h), as nonlocal damage models average over an
-    /// interaction radius (Pijaudier-Cabot & Bažant 1987). It filters the particle-scale stress
-    /// noise an irregular packing adds; it does not give a fracture energy. With a crack band
-    /// the average decides when (and in which mode) a particle starts to soften — once its own
-    /// major stress is tensile too; how far it softens follows its own stress, so the band's
-    /// energy stays G_f per unit area. Costs one
-    /// pass over the pairs per step when something can fail. Off by default.
+    /// not across a cut; the averaging radius is the kernel's support 2h), as nonlocal damage
+    /// models average over an interaction radius (Pijaudier-Cabot & Bažant 1987). It filters
+    /// the particle-scale stress noise an irregular packing adds (the relaxed packing's intact
+    /// UCS: −14.4 % without it, −1.3 % with it at 0.625 mm, docs/fracture.md); it does not give
+    /// a fracture energy. With a crack band the average decides when (and in which mode) a
+    /// particle starts to soften — once its own major stress is tensile too; how far it softens
+    /// follows its own stress, so the band's energy stays G_f per unit area. Costs one pass over
+    /// the pairs per step when something can fail. Off by default.
     pub fn nonlocal_failure(mut self, on: bool) -> Self {
         self.options.nonlocal_failure = on;
         self

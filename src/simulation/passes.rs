@@ -480,7 +480,7 @@ where
                     // a band h_b wide still dissipates G_f (docs/fracture.md, "The relaxed
                     // packing's strength").
                     let own_stress = if this.nonlocal_failure {
-                        s.total(this.pressure_now(i)).principal()
+                        total[i].0.principal()
                     } else {
                         principal
                     };
