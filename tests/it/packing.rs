@@ -518,3 +518,58 @@ fn square_and_hexagonal_packings_agree_with_the_crack_band() {
         assert_eq!(v["first_failure"]["mode"], "Tensile");
     }
 }
+
+/// Issue 16: specimen (1) with the four measures together (relaxed packing f = 0.05, residual
+/// friction μ_r = 0.6, three-point shielding, the nonlocal check) keeps its crack band's energy in
+/// cracks. At 1.25 mm, seed 1 (docs/fracture.md, "The relaxed packing's strength, and the nonlocal
+/// check with the band"), measured: peak 8.472 MPa; 85 % after the peak 2.3 % of the dissipated
+/// energy diffuse (outside every crack), 1.11 G_f per unit crack length; at the peak both wings
+/// 1.5 Δx wide and within 5° of the load axis. The notched bar does not tell the coupling
+/// apart: when the kernel average also drove the softening, or only the softening neighbours were
+/// left in the average, the bar still read about G_f while this specimen's damage spread as a
+/// cloud, 34–46 % of the energy diffuse at the same stage (39 % with 344 softening particles
+/// scattered over the specimen).
+#[test]
+fn the_four_measures_together_keep_specimen_one_s_damage_in_cracks() {
+    let mut s = Scene::example_at("single_flaw", 1.25e-3).unwrap();
+    s.specimen.packing = iksph::scene::PackingKind::Relaxed;
+    s.specimen.jitter_fraction = Some(0.05);
+    s.specimen.jitter_seed = Some(1);
+    s.failure.residual_friction = Some(0.6);
+    s.failure.shielding = true;
+    s.failure.nonlocal = true;
+    let v = run_scene(&s);
+    let g_f = s
+        .failure
+        .fracture_energy_j_m2
+        .expect("the scene's crack band");
+    let stage = v["stage_energies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["stage"] == "post-peak 85 %")
+        .expect("a stage 85 % after the peak");
+    let total = stage["total_j_per_m"].as_f64().unwrap();
+    let diffuse = stage["diffuse_j_per_m"].as_f64().unwrap() / total;
+    let per_length = stage["per_crack_length_j_per_m2"].as_f64().unwrap() / g_f;
+    let peak = v["peak_stress"].as_f64().unwrap();
+    println!(
+        "specimen (1), four together, 1.25 mm: peak {:.3} MPa; 85 % after it {:.1} % diffuse, {per_length:.2} G_f per unit crack length",
+        peak / 1e6,
+        100.0 * diffuse
+    );
+    assert_eq!(v["first_failure"]["mode"], "Tensile");
+    assert!(
+        diffuse < 0.10,
+        "{:.1} % of the energy diffuse",
+        100.0 * diffuse
+    );
+    assert!((0.7..1.5).contains(&per_length), "{per_length} G_f");
+    for tip in v["tips"].as_array().unwrap() {
+        let far = tip["far_direction_at_peak_deg"].as_f64();
+        let width = tip["width_at_peak_dx"].as_f64();
+        println!("tip: far direction at the peak {far:?}°, width {width:?} Δx");
+        assert!(far.is_some_and(|f| f.abs() < 15.0), "far direction {far:?}");
+        assert!(width.is_some_and(|w| w <= 3.0), "width {width:?} Δx");
+    }
+}
