@@ -248,6 +248,17 @@ pub struct Tip {
     pub length_at_90_percent_peak_m: Option<f64>,
     /// Length from the tip at the peak \[m\].
     pub length_at_peak_m: Option<f64>,
+    /// The curve's y (stress or load) when the wing, measured as
+    /// [`Tip::length_at_peak_m`] is, first reached one flaw length from the tip, on the way up
+    /// to the peak; `None` where it had not by the peak.
+    ///
+    /// Better conditioned than [`Tip::length_at_90_percent_peak_m`] where a wing runs: a wing
+    /// that jumps from a few Δx to several flaw lengths at nearly constant load near 90 % of
+    /// the peak reads either length at 90 %, by a hair of load, while the load at which it
+    /// passes one flaw length stays put (docs/fracture.md, "The wing's run").
+    pub load_at_flaw_length: Option<f64>,
+    /// [`Tip::load_at_flaw_length`] over the peak.
+    pub load_at_flaw_length_ratio: Option<f64>,
     /// Length from the tip at the end \[m\].
     pub length_at_end_m: Option<f64>,
     /// Mean width of the tip's crack at the peak, in Δx.
@@ -636,6 +647,8 @@ fn tips(
                 far_direction_at_peak_deg: None,
                 length_at_90_percent_peak_m: None,
                 length_at_peak_m: None,
+                load_at_flaw_length: None,
+                load_at_flaw_length_ratio: None,
                 length_at_end_m: None,
                 width_at_peak_dx: None,
                 tensile: 0,
@@ -681,6 +694,13 @@ fn tips(
                     t.length_at_peak_m = tip_length(f, &zone, tip, peak.time);
                     t.length_at_90_percent_peak_m = rising_to(samples, peak, 0.9)
                         .and_then(|s| tip_length(f, &zone, tip, s.time));
+                    let reached = first_reaching(f, samples, peak, |by| {
+                        tip_length(f, &zone, tip, by).is_some_and(|l| l >= a)
+                    });
+                    t.load_at_flaw_length = reached.map(|s| s.stress);
+                    t.load_at_flaw_length_ratio = reached
+                        .filter(|_| peak.stress > 0.0)
+                        .map(|s| s.stress / peak.stress);
                     let at_peak: Vec<usize> = reach(f, &zone, peak.time);
                     t.far_direction_at_peak_deg = far_axis(
                         at_peak
@@ -712,6 +732,29 @@ fn rising_to(samples: &[Sample], peak: Sample, fraction: f64) -> Option<Sample> 
         .iter()
         .take_while(|s| s.time <= peak.time)
         .find(|s| peak.stress > 0.0 && s.stress >= fraction * peak.stress)
+        .copied()
+}
+
+/// The first sample up to the peak by which `reached(time)` holds of the particles failed by
+/// then. Tested only at the samples by which more particles have failed than by the one
+/// before (nothing else can change), so a run of many samples costs no more than its failures.
+fn first_reaching(
+    f: &Failed<'_>,
+    samples: &[Sample],
+    peak: Sample,
+    mut reached: impl FnMut(f64) -> bool,
+) -> Option<Sample> {
+    let mut last = 0;
+    samples
+        .iter()
+        .take_while(|s| s.time <= peak.time)
+        .find(|s| {
+            // The failed set is in time order: those failed by s are a prefix of it.
+            let n = f.index.partition_point(|&q| f.map.times[q] <= s.time);
+            let grew = n > last;
+            last = n;
+            grew && reached(s.time)
+        })
         .copied()
 }
 

@@ -470,7 +470,11 @@ where
             };
             let mut new = mat.failure.check(&input, h);
             if let Some((sf, d)) = band {
-                if let Some(cb) = this.band_of(i) {
+                // Nothing to do for a particle that neither fails nor softens: the block below
+                // changes nothing unless the criterion reports failure or softening has begun,
+                // so its own-stress decomposition is not computed for it (bit for bit the same).
+                let active = new.is_failed() || sf.onset > 0.0;
+                if let Some(cb) = this.band_of(i).filter(|_| active) {
                     // Tension softens over the band; shear too with a mode-II energy, else it
                     // fails at once. A softening particle that the criterion reports in the other
                     // mode fails at once in that mode; so does one whose measure at the onset is

@@ -234,6 +234,59 @@ fn the_far_direction_at_the_peak_is_the_grown_wing() {
     assert_eq!(report.tips[0].length_at_90_percent_peak_m, None);
 }
 
+/// A wing that runs: 4 mm long at half the peak, 6 mm at 80 %, 27 mm at 85 %, nothing more by
+/// 90 %, 37 mm at the peak. The load at which it first reached one flaw length (10 mm) is the
+/// 85 % sample's, although the length at 90 % of the peak already holds the run; a wing that
+/// stays shorter than a flaw length has no such load.
+#[test]
+fn the_load_at_one_flaw_length_is_where_the_wing_ran() {
+    let flaw = Fissure::new(Vector::new(0.040, 0.040), Vector::new(0.047_07, 0.047_07)).unwrap();
+    let up = |p: Vector| (48.5e-3..=49.5e-3).contains(&p.x) && (47.5e-3..=85.0e-3).contains(&p.y);
+    let down = |p: Vector| (38.5e-3..=39.5e-3).contains(&p.x) && (35.0e-3..=39.5e-3).contains(&p.y);
+    let (x, modes, _) = lattice(|p| up(p) || down(p));
+    let times: Vec<f64> = x
+        .iter()
+        .zip(&modes)
+        .map(|(&p, m)| match (m.is_failed(), p.y) {
+            (false, _) => f64::NAN,
+            (true, y) if y < 0.040 => 0.5,
+            (true, y) if y <= 51.5e-3 => 0.25,
+            (true, y) if y <= 53.5e-3 => 0.4,
+            (true, y) if y <= 75.5e-3 => 0.5,
+            (true, _) => 1.0,
+        })
+        .collect();
+    let sample = |step, time, stress| Sample {
+        step,
+        time,
+        stress,
+        ..Sample::default()
+    };
+    let record = Record {
+        samples: vec![
+            sample(1, 0.25, 0.5e6),
+            sample(2, 0.4, 0.8e6),
+            sample(3, 0.5, 0.85e6),
+            sample(4, 0.75, 0.9e6),
+            sample(5, 1.0, 1.0e6),
+            sample(6, 2.0, 0.5e6),
+        ],
+        peak: 4,
+        ..Record::default()
+    };
+    let report = analysed(&x, &modes, &times, &[flaw], &record);
+    let (short, ran) = (&report.tips[0], &report.tips[1]);
+    println!("{short:?}\n{ran:?}");
+    assert_eq!(ran.load_at_flaw_length, Some(0.85e6));
+    assert_eq!(ran.load_at_flaw_length_ratio, Some(0.85));
+    let l90 = ran.length_at_90_percent_peak_m.unwrap();
+    assert!((l90 - 0.0296).abs() < DX, "at 90 % {l90}");
+    assert!(short.crack.is_some(), "{short:?}");
+    assert!(short.length_at_peak_m.unwrap() < 0.010, "{short:?}");
+    assert_eq!(short.load_at_flaw_length, None);
+    assert_eq!(short.load_at_flaw_length_ratio, None);
+}
+
 proptest! {
     #![proptest_config(common::fuzz_config(24))]
 

@@ -524,7 +524,8 @@ fn square_and_hexagonal_packings_agree_with_the_crack_band() {
 /// cracks. At 1.25 mm, seed 1 (docs/fracture.md, "The relaxed packing's strength, and the nonlocal
 /// check with the band"), measured: peak 8.472 MPa; 85 % after the peak 2.3 % of the dissipated
 /// energy diffuse (outside every crack), 1.11 G_f per unit crack length; at the peak both wings
-/// 1.5 Δx wide and within 5° of the load axis. The notched bar does not tell the coupling
+/// 1.5 Δx wide and within 5° of the load axis, each past one flaw length at 0.84 / 0.85 of the
+/// peak (the wings run before the peak). The notched bar does not tell the coupling
 /// apart: when the kernel average also drove the softening, or only the softening neighbours were
 /// left in the average, the bar still read about G_f while this specimen's damage spread as a
 /// cloud, 34–46 % of the energy diffuse at the same stage (39 % with 344 softening particles
@@ -568,8 +569,17 @@ fn the_four_measures_together_keep_specimen_one_s_damage_in_cracks() {
     for tip in v["tips"].as_array().unwrap() {
         let far = tip["far_direction_at_peak_deg"].as_f64();
         let width = tip["width_at_peak_dx"].as_f64();
-        println!("tip: far direction at the peak {far:?}°, width {width:?} Δx");
+        // The wing runs past one flaw length before the peak, not after it (reads 0.84 and
+        // 0.85; docs/fracture.md, "The wing's run").
+        let run = tip["load_at_flaw_length_ratio"].as_f64();
+        println!(
+            "tip: far direction at the peak {far:?}°, width {width:?} Δx, one flaw length at {run:?} of the peak"
+        );
         assert!(far.is_some_and(|f| f.abs() < 15.0), "far direction {far:?}");
         assert!(width.is_some_and(|w| w <= 3.0), "width {width:?} Δx");
+        assert!(
+            run.is_some_and(|r| (0.75..0.95).contains(&r)),
+            "one flaw length at {run:?} of the peak"
+        );
     }
 }
