@@ -46,6 +46,24 @@ fn record() -> Record {
     }
 }
 
+/// A record of samples `(time, stress)` at steps 1, 2, …, its peak the sample at index `peak`.
+fn loaded(samples: &[(f64, f64)], peak: usize) -> Record {
+    Record {
+        samples: samples
+            .iter()
+            .zip(1..)
+            .map(|(&(time, stress), step)| Sample {
+                step,
+                time,
+                stress,
+                ..Sample::default()
+            })
+            .collect(),
+        peak,
+        ..Record::default()
+    }
+}
+
 fn cracks_of(
     x: &[Vector],
     modes: &[FailureMode],
@@ -202,22 +220,10 @@ fn the_far_direction_at_the_peak_is_the_grown_wing() {
             (true, false) => 2.0,
         })
         .collect();
-    let sample = |step, time, stress| Sample {
-        step,
-        time,
-        stress,
-        ..Sample::default()
-    };
-    let record = Record {
-        samples: vec![
-            sample(1, 0.25, 0.5e6),
-            sample(2, 0.5, 0.9e6),
-            sample(3, 1.0, 1.0e6),
-            sample(4, 2.0, 0.5e6),
-        ],
-        peak: 2,
-        ..Record::default()
-    };
+    let record = loaded(
+        &[(0.25, 0.5e6), (0.5, 0.9e6), (1.0, 1.0e6), (2.0, 0.5e6)],
+        2,
+    );
     let report = analysed(&x, &modes, &times, &[flaw], &record);
     let tip = &report.tips[1];
     println!("{tip:?}");
@@ -256,24 +262,17 @@ fn the_load_at_one_flaw_length_is_where_the_wing_ran() {
             (true, _) => 1.0,
         })
         .collect();
-    let sample = |step, time, stress| Sample {
-        step,
-        time,
-        stress,
-        ..Sample::default()
-    };
-    let record = Record {
-        samples: vec![
-            sample(1, 0.25, 0.5e6),
-            sample(2, 0.4, 0.8e6),
-            sample(3, 0.5, 0.85e6),
-            sample(4, 0.75, 0.9e6),
-            sample(5, 1.0, 1.0e6),
-            sample(6, 2.0, 0.5e6),
+    let record = loaded(
+        &[
+            (0.25, 0.5e6),
+            (0.4, 0.8e6),
+            (0.5, 0.85e6),
+            (0.75, 0.9e6),
+            (1.0, 1.0e6),
+            (2.0, 0.5e6),
         ],
-        peak: 4,
-        ..Record::default()
-    };
+        4,
+    );
     let report = analysed(&x, &modes, &times, &[flaw], &record);
     let (short, ran) = (&report.tips[0], &report.tips[1]);
     println!("{short:?}\n{ran:?}");
