@@ -248,9 +248,11 @@ pub struct Tip {
     pub length_at_90_percent_peak_m: Option<f64>,
     /// Length from the tip at the peak \[m\].
     pub length_at_peak_m: Option<f64>,
-    /// The curve's y (stress or load) when the wing, measured as
-    /// [`Tip::length_at_peak_m`] is, first reached one flaw length from the tip, on the way up
-    /// to the peak; `None` where it had not by the peak.
+    /// The curve's y (stress or load) at the first sample, up to the peak, by which the tip's
+    /// length (measured as [`Tip::length_at_peak_m`] is) reached the flaw's length; `None` where
+    /// it had not by the peak. Evaluated only at the samples that added failures, and only up to
+    /// the first that reaches: at most one length per such sample and tip, each a geodesic over
+    /// the failed particles connected to the tip.
     ///
     /// Better conditioned than [`Tip::length_at_90_percent_peak_m`] where a wing runs: a wing
     /// that jumps from a few Δx to several flaw lengths at nearly constant load near 90 % of
