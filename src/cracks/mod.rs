@@ -250,9 +250,11 @@ pub struct Tip {
     pub length_at_peak_m: Option<f64>,
     /// The curve's y (stress or load) at the first sample, up to the peak, by which the tip's
     /// length (measured as [`Tip::length_at_peak_m`] is) reached the flaw's length; `None` where
-    /// it had not by the peak. Evaluated only at the samples that added failures, and only up to
-    /// the first that reaches: at most one length per such sample and tip, each a geodesic over
-    /// the failed particles connected to the tip.
+    /// the length at the peak is shorter than the flaw (then no earlier sample is read: a wing
+    /// that reads a flaw length at some sample and less at the peak, by a shortcut through later
+    /// failures, does not count as having reached it). Evaluated only at the samples that added
+    /// failures, and only up to the first that reaches: at most one length per such sample and
+    /// tip, each a geodesic over the failed particles connected to the tip.
     ///
     /// Better conditioned than [`Tip::length_at_90_percent_peak_m`] where a wing runs: a wing
     /// that jumps from a few Δx to several flaw lengths at nearly constant load near 90 % of
@@ -696,9 +698,17 @@ fn tips(
                     t.length_at_peak_m = tip_length(f, &zone, tip, peak.time);
                     t.length_at_90_percent_peak_m = rising_to(samples, peak, 0.9)
                         .and_then(|s| tip_length(f, &zone, tip, s.time));
-                    let reached = first_reaching(f, samples, peak, |by| {
-                        tip_length(f, &zone, tip, by).is_some_and(|l| l >= a)
-                    });
+                    // A wing shorter than a flaw length at the peak reads none, and costs no
+                    // scan of the samples before it.
+                    let reached = t
+                        .length_at_peak_m
+                        .is_some_and(|l| l >= a)
+                        .then(|| {
+                            first_reaching(f, samples, peak, |by| {
+                                tip_length(f, &zone, tip, by).is_some_and(|l| l >= a)
+                            })
+                        })
+                        .flatten();
                     t.load_at_flaw_length = reached.map(|s| s.stress);
                     t.load_at_flaw_length_ratio = reached
                         .filter(|_| peak.stress > 0.0)

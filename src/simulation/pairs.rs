@@ -124,13 +124,23 @@ where
     /// fissures within 2.5 h of x0_i are tested (a crossing bond is shorter than that).
     #[inline]
     pub(super) fn bond_cut(&self, i: usize, j: usize) -> bool {
+        let ids = self.cuts_near(i);
+        !ids.is_empty() && self.crosses_any(ids, i, j)
+    }
+
+    /// The fissures within 2.5 h of x0_i (indices into the cuts; empty without fissures), for a
+    /// row that tests many bonds ([`Self::crosses_any`]).
+    #[inline]
+    pub(super) fn cuts_near(&self, i: usize) -> &[u32] {
         if self.cut_ids.is_empty() {
-            return false;
+            return &[];
         }
-        let ids = &self.cut_ids[self.cut_offsets[i] as usize..self.cut_offsets[i + 1] as usize];
-        if ids.is_empty() {
-            return false;
-        }
+        &self.cut_ids[self.cut_offsets[i] as usize..self.cut_offsets[i + 1] as usize]
+    }
+
+    /// Does the bond i–j cross one of the fissures `ids` ([`Self::cuts_near`] of i)?
+    #[inline]
+    pub(super) fn crosses_any(&self, ids: &[u32], i: usize, j: usize) -> bool {
         let (p, q) = (self.de.initial_position[i], self.de.initial_position[j]);
         ids.iter().any(|&f| self.cuts[f as usize].crosses(p, q))
     }

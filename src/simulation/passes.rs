@@ -404,14 +404,31 @@ where
         let (t, dt) = (self.time, self.last_dt);
         let min = self.min_elems();
         // Total stresses at t_{n+1}, then (nonlocal) their kernel averages over intact pairs.
-        let total: Vec<(Stress, f64)> = if self.nonlocal_failure {
+        let total: Vec<AverageSource> = if self.nonlocal_failure {
             let this = &*self;
+            let (x, rho, mass, damage) = (
+                &this.st.position,
+                &this.st.density,
+                &this.de.mass,
+                &this.fr.damage,
+            );
             (0..stress.len())
                 .into_par_iter()
                 .with_min_len(min)
                 .map(|i| {
                     let p = this.pressure_now(i);
-                    (stress[i].total(p), p)
+                    AverageSource {
+                        x: x[i],
+                        mass: mass[i],
+                        density: rho[i],
+                        stress: stress[i].total(p),
+                        pressure: p,
+                        // Softening neighbours are left out too: their stored (effective) stress
+                        // grows as their crack opens, and averaged in it would start their
+                        // neighbours softening — the damage would spread as a cloud
+                        // (docs/fracture.md, "The relaxed packing's strength").
+                        admitted: !mode[i].is_failed() && !damage.get(i).is_some_and(|&d| d > 0.0),
+                    }
                 })
                 .collect()
         } else {
@@ -425,9 +442,9 @@ where
                 .map(|i| {
                     // A failed particle is not checked again: no average needed.
                     if mode[i].is_failed() {
-                        total[i]
+                        (total[i].stress, total[i].pressure)
                     } else {
-                        this.averaged_stress(i, &mode, &total)
+                        this.averaged_stress(i, &total)
                     }
                 })
                 .collect()
@@ -484,7 +501,7 @@ where
                     // a band h_b wide still dissipates G_f (docs/fracture.md, "The relaxed
                     // packing's strength").
                     let own_stress = if this.nonlocal_failure {
-                        total[i].0.principal()
+                        total[i].stress.principal()
                     } else {
                         principal
                     };
@@ -570,29 +587,22 @@ where
 
     /// The kernel average of the total stress (and pressure) of the intact particles in i's
     /// neighbourhood, i included (`Builder::nonlocal_failure`): `Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`
-    /// over the neighbours that are neither failed nor softening (D = 0), and not across a cut.
-    fn averaged_stress(
-        &self,
-        i: usize,
-        mode: &[crate::failure::FailureMode],
-        total: &[(Stress, f64)],
-    ) -> (Stress, f64) {
-        let (x, rho, mass) = (&self.st.position, &self.st.density, &self.de.mass);
-        let w0 = self.kernel.w(0.0, self.h) * mass[i] / rho[i];
-        let (mut s, mut p, mut wsum) = (total[i].0 * w0, total[i].1 * w0, w0);
-        // Softening neighbours are left out too: their stored (effective) stress grows as
-        // their crack opens, and averaged in it would start their neighbours softening — the
-        // damage would spread as a cloud (docs/fracture.md, "The relaxed packing's strength").
-        let damage = &self.fr.damage;
+    /// with `V_j = m_j/ρ_j`, over the neighbours that are neither failed nor softening (D = 0,
+    /// [`AverageSource::admitted`]) and not across a cut.
+    fn averaged_stress(&self, i: usize, src: &[AverageSource]) -> (Stress, f64) {
+        let me = &src[i];
+        let w0 = self.kernel.w(0.0, self.h) * me.mass / me.density;
+        let (mut s, mut p, mut wsum) = (me.stress * w0, me.pressure * w0, w0);
+        let cuts = self.cuts_near(i);
         for &j in self.nl.row(i) {
             let j = j as usize;
-            if mode[j].is_failed() || damage.get(j).is_some_and(|&d| d > 0.0) || self.bond_cut(i, j)
-            {
+            let o = &src[j];
+            if !o.admitted || (!cuts.is_empty() && self.crosses_any(cuts, i, j)) {
                 continue;
             }
-            let w = self.kernel.w((x[i] - x[j]).length(), self.h) * mass[j] / rho[j];
-            s += total[j].0 * w;
-            p += total[j].1 * w;
+            let w = self.kernel.w((me.x - o.x).length(), self.h) * o.mass / o.density;
+            s += o.stress * w;
+            p += o.pressure * w;
             wsum += w;
         }
         (s * (1.0 / wsum), p / wsum)
@@ -652,4 +662,22 @@ where
             step: self.step,
         })
     }
+}
+
+/// One particle's share of the nonlocal check's kernel average (`averaged_stress`), gathered
+/// once per failure pass so that the pair loop reads one record per neighbour.
+#[derive(Clone, Copy)]
+struct AverageSource {
+    /// Position x_j at t_{n+1} \[m\].
+    x: Vector,
+    /// Mass m_j \[kg\].
+    mass: f64,
+    /// Density ρ_j \[kg/m³\].
+    density: f64,
+    /// Total stress σ_j = s_j − p_j I at t_{n+1} \[Pa\].
+    stress: Stress,
+    /// Pressure p_j \[Pa\].
+    pressure: f64,
+    /// Whether j enters its neighbours' averages: neither failed nor softening (D = 0).
+    admitted: bool,
 }
