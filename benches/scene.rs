@@ -3,12 +3,16 @@
 //! `scene/elastic` (no failure, no effects), `scene/default` (the scene file: viscosity, crack
 //! contact, Mohr–Coulomb), `scene/all` (also artificial stress and XSPH). Each runs the
 //! monomorphised type the scene dispatches to (viscosity and crack contact as run-time options,
-//! `src/scene/dispatch.rs`); compare the medians as ratios within one run.
+//! `src/scene/dispatch.rs`); `scene/four`: the default with the four fracture measures that
+//! docs/fracture.md measures together (relaxed packing f = 0.05, residual friction μ_r 0.6,
+//! three-point shielding, the nonlocal check). Compare the medians as ratios within one run.
 //!
 //! Run: `cargo bench -p iksph-benches --bench scene`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use iksph::scene::{ArtificialStressSpec, CriterionKind, EffectsSpec, Scene, XsphSpec};
+use iksph::scene::{
+    ArtificialStressSpec, CriterionKind, EffectsSpec, PackingKind, Scene, XsphSpec,
+};
 
 fn scene() -> Scene {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/single_flaw.toml");
@@ -39,9 +43,17 @@ fn scenes(c: &mut Criterion) {
         exponent: 4,
     });
     all.effects.xsph = Some(XsphSpec { epsilon: 0.5 });
+    let mut four = default.clone();
+    four.specimen.packing = PackingKind::Relaxed;
+    four.specimen.jitter_fraction = Some(0.05);
+    four.specimen.jitter_seed = Some(1);
+    four.failure.residual_friction = Some(0.6);
+    four.failure.shielding = true;
+    four.failure.nonlocal = true;
     bench(c, "elastic", &elastic);
     bench(c, "default", &default);
     bench(c, "all", &all);
+    bench(c, "four", &four);
 }
 
 criterion_group! {
