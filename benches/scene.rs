@@ -15,7 +15,8 @@ use iksph::scene::{
 };
 
 fn scene() -> Scene {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/single_flaw.toml");
+    // The benches are their own workspace member (benches/): the scenes are one folder up.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/single_flaw.toml");
     let (mut s, _) = Scene::read(std::path::Path::new(path)).expect("scene");
     s.specimen.dx_m = 1.25e-3;
     s
@@ -36,6 +37,9 @@ fn scenes(c: &mut Criterion) {
     elastic.failure.cohesion_pa = None;
     elastic.failure.friction_angle_deg = None;
     elastic.failure.tensile_strength_pa = None;
+    // The scene's crack band needs a criterion: the elastic case has neither.
+    elastic.failure.fracture_energy_j_m2 = None;
+    elastic.failure.band_width_dx = None;
     elastic.effects = EffectsSpec::default();
     let mut all = default.clone();
     all.effects.artificial_stress = Some(ArtificialStressSpec {
