@@ -99,6 +99,53 @@ pub trait FailureCriterion: Send + Sync {
     fn check(&self, input: &FailureInput, history: &mut Self::History) -> FailureMode;
 }
 
+/// The factor λ > 0 by which a total stress σ (tension-positive) must be scaled for
+/// `criterion` to report failure, and the mode it then reports: the smallest λ with
+/// `check(λσ) ≠ Intact` (found by bisection to a relative 10⁻⁹, with a fresh history), or
+/// `None` when even 10⁶ σ does not fail (hydrostatic compression under Mohr–Coulomb). For a
+/// criterion whose intact region is star-shaped about σ = 0 (every convex one, Mohr–Coulomb
+/// with its tension cut-off included) λ = 1/(load fraction of failure): λ σ is the stress at
+/// failure when the stress grows in proportion to the load, as in an elastic body; λ < 1: σ
+/// already fails. The check sees `FailureInput::from_stress(λσ)`.
+///
+/// ```
+/// use iksph::failure::{FailureMode, MohrCoulomb, load_factor};
+/// use iksph::Stress;
+/// let mc = MohrCoulomb::new(5.95e6, 40f64.to_radians(), 2e6).unwrap();
+/// // Uniaxial tension of 0.5 MPa: four times it meets σ_t = 2 MPa.
+/// let (k, mode) = load_factor(&mc, Stress::new(0.5e6, 0.0, 0.0, 0.0)).unwrap();
+/// assert!((k - 4.0).abs() < 1e-6 && mode == FailureMode::Tensile);
+/// // Uniaxial compression of 1 MPa fails in shear at the UCS, 25.52 MPa.
+/// let (k, mode) = load_factor(&mc, Stress::new(0.0, -1e6, 0.0, 0.0)).unwrap();
+/// assert!((k - 25.52).abs() < 0.01 && mode == FailureMode::Shear);
+/// assert_eq!(load_factor(&mc, Stress::isotropic(-1e6)), None);
+/// ```
+pub fn load_factor<F: FailureCriterion>(
+    criterion: &F,
+    stress: Stress,
+) -> Option<(f64, FailureMode)> {
+    let mode_at = |k: f64| {
+        let mut history = F::History::default();
+        criterion.check(&FailureInput::from_stress(stress * k), &mut history)
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while mode_at(hi) == FailureMode::Intact {
+        (lo, hi) = (hi, 2.0 * hi);
+        if hi > 1e6 {
+            return None;
+        }
+    }
+    while hi - lo > 1e-9 * hi {
+        let mid = 0.5 * (lo + hi);
+        if mode_at(mid) == FailureMode::Intact {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some((hi, mode_at(hi)))
+}
+
 /// No failure: elastic runs. The failure pass and the failure fields compile away.
 ///
 /// ```

@@ -283,6 +283,23 @@ where
         let (p, s) = self.carried(i, self.pressure(i));
         s.total(p)
     }
+    /// The stress the nonlocal check (`Builder::nonlocal_failure`) reads for each particle now,
+    /// whether or not the check is on: the kernel average of the total stress (tension-positive)
+    /// `σ̄_i = Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`, `V_j = m_j/ρ_j`, over i and those of its
+    /// neighbours that are neither failed nor softening and not across a fissure; a failed
+    /// particle gets its own total stress \[Pa\]. Set against [`Self::stress`], it shows what
+    /// the average does to a concentration (examples/flaw_tip.rs).
+    pub fn averaged_stresses(&self) -> Vec<Stress> {
+        let src = self.average_sources(&self.st.stress, &self.fr.mode);
+        (0..src.len())
+            .into_par_iter()
+            .with_min_len(self.min_elems())
+            .map(|i| {
+                let failed = self.fr.mode.get(i).is_some_and(|m| m.is_failed());
+                self.nonlocal_stress(i, &src, failed).0
+            })
+            .collect()
+    }
     /// Total linear momentum Σ m v \[kg m/s per m\] (summed in index order).
     pub fn linear_momentum(&self) -> Vector {
         self.st

@@ -404,33 +404,8 @@ where
         let (t, dt) = (self.time, self.last_dt);
         let min = self.min_elems();
         // Total stresses at t_{n+1}, then (nonlocal) their kernel averages over intact pairs.
-        let total: Vec<AverageSource> = if self.nonlocal_failure {
-            let this = &*self;
-            let (x, rho, mass, damage) = (
-                &this.st.position,
-                &this.st.density,
-                &this.de.mass,
-                &this.fr.damage,
-            );
-            (0..stress.len())
-                .into_par_iter()
-                .with_min_len(min)
-                .map(|i| {
-                    let p = this.pressure_now(i);
-                    AverageSource {
-                        x: x[i],
-                        mass: mass[i],
-                        density: rho[i],
-                        stress: stress[i].total(p),
-                        pressure: p,
-                        // Softening neighbours are left out too: their stored (effective) stress
-                        // grows as their crack opens, and averaged in it would start their
-                        // neighbours softening — the damage would spread as a cloud
-                        // (docs/fracture.md, "The relaxed packing's strength").
-                        admitted: !mode[i].is_failed() && !damage.get(i).is_some_and(|&d| d > 0.0),
-                    }
-                })
-                .collect()
+        let sources = if self.nonlocal_failure {
+            self.average_sources(&stress, &mode)
         } else {
             Vec::new()
         };
@@ -439,14 +414,7 @@ where
             (0..stress.len())
                 .into_par_iter()
                 .with_min_len(min)
-                .map(|i| {
-                    // A failed particle is not checked again: no average needed.
-                    if mode[i].is_failed() {
-                        (total[i].stress, total[i].pressure)
-                    } else {
-                        this.averaged_stress(i, &total)
-                    }
-                })
+                .map(|i| this.nonlocal_stress(i, &sources, mode[i].is_failed()))
                 .collect()
         } else {
             Vec::new()
@@ -461,9 +429,13 @@ where
                     s: &mut Stress,
                     band: Option<(&mut Softening, &mut f64)>| {
             if m.is_failed() {
-                // Friction: the failed particle's stress back onto its bound.
+                // Friction: the failed particle's stress back onto its bound (the pressure the
+                // nonlocal gather already holds, else from the density now: the same value).
                 if let (true, Some(f)) = (C::DEGRADES, this.friction) {
-                    *s = *s * f.factor(s, this.pressure_now(i));
+                    let p = sources
+                        .get(i)
+                        .map_or_else(|| this.pressure(i), |o| o.pressure);
+                    *s = *s * f.factor(s, p);
                 }
                 return;
             }
@@ -471,7 +443,7 @@ where
             let (sigma, p) = if this.nonlocal_failure {
                 averaged[i]
             } else {
-                let p = this.pressure_now(i);
+                let p = this.pressure(i);
                 (s.total(p), p)
             };
             let principal = sigma.principal();
@@ -501,7 +473,7 @@ where
                     // a band h_b wide still dissipates G_f (docs/fracture.md, "The relaxed
                     // packing's strength").
                     let own_stress = if this.nonlocal_failure {
-                        total[i].stress.principal()
+                        sources[i].stress.principal()
                     } else {
                         principal
                     };
@@ -550,7 +522,7 @@ where
                     // A degraded particle carries no deviatoric stress from now on, or with
                     // friction at most μ_r p.
                     *s = match this.friction {
-                        Some(f) => *s * f.factor(s, this.pressure_now(i)),
+                        Some(f) => *s * f.factor(s, this.pressure(i)),
                         None => Stress::ZERO,
                     };
                 }
@@ -577,12 +549,57 @@ where
         self.fr.history = hist;
     }
 
-    /// Pressure of particle i from its current density and energy \[Pa\].
-    #[inline]
-    fn pressure_now(&self, i: usize) -> f64 {
-        let mat = &self.materials[self.de.material[i] as usize];
-        let e = if X::ENERGY { self.st.energy[i] } else { 0.0 };
-        mat.eos.evaluate(self.st.density[i], e).pressure
+    /// What each particle brings to the nonlocal check's kernel averages
+    /// ([`Self::averaged_stress`]), from the deviatoric stresses `stress` and failure modes
+    /// `mode` (empty without a failure criterion: every particle is then admitted) and the
+    /// current positions, densities, pressures and damage.
+    pub(super) fn average_sources(
+        &self,
+        stress: &[Stress],
+        mode: &[FailureMode],
+    ) -> Vec<AverageSource> {
+        let (x, rho, mass, damage) = (
+            &self.st.position,
+            &self.st.density,
+            &self.de.mass,
+            &self.fr.damage,
+        );
+        (0..stress.len())
+            .into_par_iter()
+            .with_min_len(self.min_elems())
+            .map(|i| {
+                let p = self.pressure(i);
+                AverageSource {
+                    x: x[i],
+                    mass: mass[i],
+                    density: rho[i],
+                    stress: stress[i].total(p),
+                    pressure: p,
+                    // Softening neighbours are left out too: their stored (effective) stress
+                    // grows as their crack opens, and averaged in it would start their
+                    // neighbours softening — the damage would spread as a cloud
+                    // (docs/fracture.md, "The relaxed packing's strength").
+                    admitted: !mode.get(i).is_some_and(|m| m.is_failed())
+                        && !damage.get(i).is_some_and(|&d| d > 0.0),
+                }
+            })
+            .collect()
+    }
+
+    /// The total stress and pressure the nonlocal check reads for particle i: its kernel
+    /// average ([`Self::averaged_stress`]), or its own when it has `failed` (a failed particle is
+    /// not checked again: no average needed).
+    pub(super) fn nonlocal_stress(
+        &self,
+        i: usize,
+        src: &[AverageSource],
+        failed: bool,
+    ) -> (Stress, f64) {
+        if failed {
+            (src[i].stress, src[i].pressure)
+        } else {
+            self.averaged_stress(i, src)
+        }
     }
 
     /// The kernel average of the total stress (and pressure) of the intact particles in i's
@@ -667,7 +684,7 @@ where
 /// One particle's share of the nonlocal check's kernel average (`averaged_stress`), gathered
 /// once per failure pass so that the pair loop reads one record per neighbour.
 #[derive(Clone, Copy)]
-struct AverageSource {
+pub(super) struct AverageSource {
     /// Position x_j at t_{n+1} \[m\].
     x: Vector,
     /// Mass m_j \[kg\].

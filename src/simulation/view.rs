@@ -77,6 +77,9 @@ pub trait SimulationView: Send {
     fn pressure(&self, i: usize) -> f64;
     /// Total stress of particle i as it enters the pair sums \[Pa\] ([`Simulation::stress`]).
     fn stress(&self, i: usize) -> Stress;
+    /// The stress the nonlocal check reads per particle \[Pa\]
+    /// ([`Simulation::averaged_stresses`]).
+    fn averaged_stresses(&self) -> Vec<Stress>;
     /// Kinetic energy \[J/m\].
     fn kinetic_energy(&self) -> f64;
     /// Elastic strain energy \[J/m\].
@@ -166,6 +169,9 @@ where
     }
     fn stress(&self, i: usize) -> Stress {
         Simulation::stress(self, i)
+    }
+    fn averaged_stresses(&self) -> Vec<Stress> {
+        Simulation::averaged_stresses(self)
     }
     fn kinetic_energy(&self) -> f64 {
         Simulation::kinetic_energy(self)

@@ -463,3 +463,80 @@ fn residual_friction_is_refused_where_it_cannot_act() {
         assert_eq!(e.field, "failure.residual_friction", "{coupling}: {e}");
     }
 }
+
+/// The stress each check reads predicts the first softening: specimen (1) at Δx 2.5 mm is
+/// loaded to 1.5 MPa (nothing softens yet), the far field at which the criterion is first met
+/// is predicted from the stress the check reads — the own stress without the nonlocal check,
+/// `Simulation::averaged_stresses` with it — scaled in proportion to the load
+/// (`failure::load_factor`), and the run goes on to its first softening particle: the same
+/// particle, at the predicted far field within 2 % (measured 0.3 % at 2.5 mm, 0.6 % / 0.3 % at
+/// 1.25 mm; examples/flaw_tip.rs). The prediction of the two stresses differs by 60 % here, so
+/// a wrong average (a different admission or weight than the check's) fails the test.
+#[test]
+fn the_stress_the_check_reads_predicts_the_first_softening() {
+    use iksph::failure::load_factor;
+    use iksph::loading::Curve;
+    use iksph::scene::Scene;
+    let mut predicted = Vec::new();
+    for nonlocal in [false, true] {
+        let mut scene = Scene::example_at("single_flaw", 2.5e-3).expect("specimen (1)");
+        scene.failure.nonlocal = nonlocal;
+        let built = scene.build().expect("valid scene");
+        let mc = built.strength.expect("Mohr-Coulomb");
+        let mut sim = Scene::simulation_of(&built).expect("builds");
+        let size = Vector::new(0.05, 0.1);
+        let far = |s: &dyn iksph::SimulationView| Curve::AxialStress.measure(s, size, 0.0).stress;
+        let softening = |s: &dyn iksph::SimulationView| {
+            s.damage()
+                .expect("a crack band")
+                .iter()
+                .position(|&d| d > 0.0)
+        };
+        while far(sim.as_ref()) < 1.5e6 {
+            sim.run_steps(10).unwrap();
+        }
+        assert_eq!(
+            softening(sim.as_ref()),
+            None,
+            "nonlocal {nonlocal}: already softening"
+        );
+        let read: Vec<Stress> = if nonlocal {
+            sim.averaged_stresses()
+        } else {
+            (0..sim.len()).map(|i| sim.stress(i)).collect()
+        };
+        let (i, k) = read
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| load_factor(&mc, *s).map(|(k, _)| (i, k)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("something fails");
+        let expected = far(sim.as_ref()) * k;
+        let first = loop {
+            sim.run_steps(10).unwrap();
+            if let Some(j) = softening(sim.as_ref()) {
+                break (j, far(sim.as_ref()));
+            }
+        };
+        println!(
+            "nonlocal {nonlocal}: predicted {:.4} MPa at particle {i}, first softening {:.4} MPa at {}",
+            expected * 1e-6,
+            first.1 * 1e-6,
+            first.0
+        );
+        assert_eq!(
+            first.0, i,
+            "nonlocal {nonlocal}: another particle softens first"
+        );
+        assert!(
+            (first.1 / expected - 1.0).abs() < 0.02,
+            "nonlocal {nonlocal}: first softening at {} Pa, predicted {expected} Pa",
+            first.1
+        );
+        predicted.push(expected);
+    }
+    assert!(
+        predicted[1] > 1.3 * predicted[0],
+        "the average lowers the tip stress: {predicted:?}"
+    );
+}
