@@ -11,7 +11,8 @@
 //! Flags: `--dx <m>` (particle spacing), `--rate <m/s>` (platen closing speed; cost ∝ 1/rate),
 //! `--coupling degrade|pair|row` (fracture coupling, default degrade), `--packing
 //! square|hexagonal|jittered|relaxed` (with `--jitter-fraction <f>`, `--jitter-seed <n>`), `--shielding`, `--nonlocal`,
-//! `--residual-friction <μ_r>`,
+//! `--residual-friction <μ_r>`, `--pdsm-radius <m>` (the flaws' PDSM radius r_d in metres,
+//! so that their aperture 2 r_d stays the same at every `--dx`),
 //! `--out <dir>`, `--quiet`. The example runs the specimen's scene (`cargo run --release -- new
 //! NAME`) with the flags applied, through the same path as `iksph run`, and writes the same files.
 //!

@@ -40,6 +40,10 @@ pub struct Flags {
     /// Coulomb friction μ_r of failed particles (`[failure] residual_friction`).
     #[arg(long)]
     pub residual_friction: Option<f64>,
+    /// PDSM search radius r_d [m]: a flaw's aperture is 2 r_d and its tips are half-discs of
+    /// radius r_d (default: the scene's `[pdsm] radius_over_h` × h, which scales with Δx).
+    #[arg(long)]
+    pub pdsm_radius: Option<f64>,
     /// Output folder [default: out/<example>].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -75,6 +79,9 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     scene.failure.nonlocal |= flags.nonlocal;
     if flags.residual_friction.is_some() {
         scene.failure.residual_friction = flags.residual_friction;
+    }
+    if let Some(r) = flags.pdsm_radius {
+        scene.pdsm.radius_over_h = r / (scene.specimen.h_over_dx * scene.specimen.dx_m);
     }
     let out = flags
         .out
