@@ -470,7 +470,7 @@ fn residual_friction_is_refused_where_it_cannot_act() {
 /// `Simulation::averaged_stresses` with it — scaled in proportion to the load
 /// (`failure::load_factor`), and the run goes on to its first softening particle: the same
 /// particle, at the predicted far field within 2 % (measured 0.3 % at 2.5 mm, 0.6 % / 0.3 % at
-/// 1.25 mm; examples/flaw_tip.rs). The prediction of the two stresses differs by 60 % here, so
+/// 1.25 mm; examples/flaw_tip.rs). The predictions of the two stresses differ by 66 % here, so
 /// a wrong average (a different admission or weight than the check's) fails the test.
 #[test]
 fn the_stress_the_check_reads_predicts_the_first_softening() {
