@@ -272,6 +272,7 @@ where
         self.rebuilds
     }
     /// Pressure of particle i from its current density (and energy) \[Pa\].
+    #[inline]
     pub fn pressure(&self, i: usize) -> f64 {
         let mat = &self.materials[self.de.material[i] as usize];
         let e = if X::ENERGY { self.st.energy[i] } else { 0.0 };
