@@ -10,9 +10,7 @@
 //! Run: `cargo bench -p iksph-benches --bench scene`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use iksph::scene::{
-    ArtificialStressSpec, CriterionKind, EffectsSpec, PackingKind, Scene, XsphSpec,
-};
+use iksph::scene::{ArtificialStressSpec, EffectsSpec, FailureSpec, PackingKind, Scene, XsphSpec};
 
 fn scene() -> Scene {
     // The benches are their own workspace member (benches/): the scenes are one folder up.
@@ -33,13 +31,8 @@ fn bench(c: &mut Criterion, name: &str, s: &Scene) {
 fn scenes(c: &mut Criterion) {
     let default = scene();
     let mut elastic = default.clone();
-    elastic.failure.criterion = CriterionKind::None;
-    elastic.failure.cohesion_pa = None;
-    elastic.failure.friction_angle_deg = None;
-    elastic.failure.tensile_strength_pa = None;
-    // The scene's crack band needs a criterion: the elastic case has neither.
-    elastic.failure.fracture_energy_j_m2 = None;
-    elastic.failure.band_width_dx = None;
+    // No criterion and nothing that needs one (crack band, friction, shielding, nonlocal check).
+    elastic.failure = FailureSpec::default();
     elastic.effects = EffectsSpec::default();
     let mut all = default.clone();
     all.effects.artificial_stress = Some(ArtificialStressSpec {

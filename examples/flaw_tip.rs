@@ -26,7 +26,7 @@ mod common;
 use clap::Parser;
 use iksph::SimulationView;
 use iksph::failure::{FailureMode, MohrCoulomb, load_factor};
-use iksph::loading::Curve;
+use iksph::loading::{Curve, failure_counts};
 use iksph::scene::Scene;
 use iksph::{Stress, Vector};
 
@@ -132,10 +132,14 @@ fn main() {
         "  {:>5} {:>9} {:>8} {:>8}",
         "ring", "r [mm]", "own", "averaged"
     );
+    // Each intact particle's ring, from its distance to the nearest tip (once).
+    let ring_of: Vec<Option<usize>> = (0..x.len())
+        .map(|i| intact[i].then(|| (nearest_tip(&tips, x[i]) / dx).floor() as usize))
+        .collect();
     for k in 0..flags.rings {
         let ring = |field: &[Stress]| {
             (0..x.len())
-                .filter(|&i| intact[i] && (nearest_tip(&tips, x[i]) / dx).floor() as usize == k)
+                .filter(|&i| ring_of[i] == Some(k))
                 .map(|i| field[i].principal().major)
                 .fold(f64::NEG_INFINITY, f64::max)
         };
@@ -222,15 +226,13 @@ fn weakest(
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
-/// Particles failed under load and softening now.
+/// Particles failed under load (tension or shear; `loading::failure_counts`) and softening now.
 fn counts(sim: &dyn SimulationView) -> (usize, usize) {
-    let failed = sim
-        .failure_modes()
-        .map_or(0, |m| m.iter().filter(|&&m| broken(m)).count());
+    let (tensile, shear) = failure_counts(sim.failure_modes());
     let softening = sim
         .damage()
         .map_or(0, |d| d.iter().filter(|&&d| d > 0.0 && d < 1.0).count());
-    (failed, softening)
+    (tensile + shear, softening)
 }
 
 /// Failed under load (tension or shear), not seeded as part of a fissure.
