@@ -40,6 +40,10 @@ pub struct Flags {
     /// The band onset σ_0 under the nonlocal check: own or checked (`[failure] band_onset`).
     #[arg(long)]
     pub band_onset: Option<iksph::damage::BandOnset>,
+    /// The nonlocal check's averaging radius ℓ [m], fixed whatever Δx
+    /// (`[failure] nonlocal_radius_m`; default 2h).
+    #[arg(long)]
+    pub nonlocal_radius: Option<f64>,
     /// Coulomb friction μ_r of failed particles (`[failure] residual_friction`).
     #[arg(long)]
     pub residual_friction: Option<f64>,
@@ -82,6 +86,9 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
     scene.failure.nonlocal |= flags.nonlocal;
     if flags.band_onset.is_some() {
         scene.failure.band_onset = flags.band_onset;
+    }
+    if flags.nonlocal_radius.is_some() {
+        scene.failure.nonlocal_radius_m = flags.nonlocal_radius;
     }
     if flags.residual_friction.is_some() {
         scene.failure.residual_friction = flags.residual_friction;

@@ -122,6 +122,9 @@ where
     if let Some(f) = b.friction {
         builder = builder.residual_friction(f);
     }
+    if let Some(l) = b.nonlocal_radius {
+        builder = builder.nonlocal_radius(l);
+    }
     if let Some(c) = &b.confinement {
         builder = builder.confinement(c.clone());
     }

@@ -40,6 +40,7 @@ fn failure_of(s: &MohrCoulomb, band: Option<&CrackBand>) -> FailureSpec {
         coupling: CouplingKind::StressDegradation,
         nonlocal: false,
         band_onset: None,
+        nonlocal_radius_m: None,
         shielding: false,
         fracture_energy_j_m2: band.map(CrackBand::fracture_energy),
         band_width_dx: band.map(CrackBand::band_width_over_dx),

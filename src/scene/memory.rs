@@ -7,6 +7,14 @@ pub(super) const BYTES_PER_PARTICLE: u64 = 1200;
 pub(super) fn memory_estimate(n: f64) -> f64 {
     n * BYTES_PER_PARTICLE as f64 + 20e6
 }
+/// Bytes the nonlocal check's fixed-radius weights (`Builder::nonlocal_radius`) add to a run of
+/// `n` particles at spacing `dx` \[m\] with radius `radius` \[m\]: about `π ℓ²/Δx²` entries
+/// of 12 B per particle, and at set-up the neighbour list and per-row lists they are built
+/// from (20 B per entry more).
+pub(super) fn wide_average_bytes(n: f64, radius: f64, dx: f64) -> f64 {
+    let entries = std::f64::consts::PI * (radius / dx).powi(2);
+    n * entries * (12.0 + 20.0)
+}
 /// Bytes of memory a new run can get: the least of
 /// - `MemAvailable` of /proc/meminfo;
 /// - `CommitLimit − Committed_AS` where the kernel refuses to overcommit

@@ -190,6 +190,10 @@ impl Built {
                 self.band_onset == crate::damage::BandOnset::Checked,
                 "band onset at the checked stress",
             ),
+            (
+                self.nonlocal_radius.is_some(),
+                "nonlocal check over a fixed radius",
+            ),
             (self.crack_shielding, "crack shielding"),
             (self.weibull.is_some(), "Weibull strengths"),
             (self.friction.is_some(), "residual friction"),
@@ -210,7 +214,10 @@ impl Built {
             time_step_s: dt,
             estimated_steps: steps,
             steps_from: from,
-            estimated_memory_bytes: memory_estimate(n as f64) as u64,
+            estimated_memory_bytes: (memory_estimate(n as f64)
+                + self.nonlocal_radius.map_or(0.0, |l| {
+                    super::memory::wide_average_bytes(n as f64, l, self.specimen.dx)
+                })) as u64,
             estimated_seconds: seconds,
             threads,
             curve: self.curve,

@@ -291,6 +291,11 @@ pub struct FailureSpec {
     /// [`crate::damage::BandOnset`]; only with `nonlocal = true` and a crack band).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band_onset: Option<crate::damage::BandOnset>,
+    /// The nonlocal check's averaging radius ℓ in metres, fixed whatever Δx
+    /// (`Builder::nonlocal_radius`; default: the kernel's support 2h; only with
+    /// `nonlocal = true`; > Δx).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlocal_radius_m: Option<f64>,
     /// Three-point crack shielding: a failed particle between two particles cuts the tension
     /// and shear of their pair (`Builder::crack_shielding`, [`crate::shielding`]; default off;
     /// needs a criterion).

@@ -102,6 +102,8 @@ pub struct Built {
     pub nonlocal_failure: bool,
     /// Which stress a band's onset σ_0 records under the nonlocal check.
     pub band_onset: crate::damage::BandOnset,
+    /// The nonlocal check's fixed averaging radius ℓ \[m\] (`None`: 2h).
+    pub nonlocal_radius: Option<f64>,
     /// Three-point crack shielding.
     pub crack_shielding: bool,
     /// Tensile failure softens over these crack bands, one per material (the scene's, then
@@ -190,6 +192,21 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
             "without nonlocal = true and a crack band (fracture_energy_j_m2)",
         )?;
     }
+    if !scene.failure.nonlocal {
+        unused(
+            "failure.nonlocal_radius_m",
+            &scene.failure.nonlocal_radius_m,
+            "without nonlocal = true",
+        )?;
+    }
+    if let Some(l) = scene.failure.nonlocal_radius_m
+        && !(l.is_finite() && l > dx)
+    {
+        return bad(
+            "failure.nonlocal_radius_m",
+            format!("{l} m: the averaging radius must be finite and larger than dx ({dx} m)"),
+        );
+    }
     specimen.sort_spatially();
     let (excavations, excavated) = timed_openings(excavations, &specimen)?;
     let walls = walls(scene, &specimen, &rock, dx)?;
@@ -213,6 +230,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         coupling: scene.failure.coupling,
         nonlocal_failure: scene.failure.nonlocal,
         band_onset: scene.failure.band_onset.unwrap_or_default(),
+        nonlocal_radius: scene.failure.nonlocal_radius_m,
         crack_shielding: scene.failure.shielding,
         crack_bands,
         weibull,

@@ -39,6 +39,7 @@ struct Options {
     corrected_momentum: bool,
     nonlocal_failure: bool,
     band_onset: crate::damage::BandOnset,
+    nonlocal_radius: Option<f64>,
     crack_shielding: bool,
     crack_bands: Bands,
     friction: Option<crate::damage::ResidualFriction>,
@@ -104,6 +105,7 @@ impl Simulation {
                 corrected_momentum: false,
                 nonlocal_failure: false,
                 band_onset: crate::damage::BandOnset::Own,
+                nonlocal_radius: None,
                 crack_shielding: false,
                 crack_bands: Bands::None,
                 friction: None,
@@ -260,7 +262,8 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// Nonlocal failure check (issue 16): the failure criterion sees the kernel average of the
     /// total stress over the intact neighbours instead of the particle's own,
     /// `σ̄_i = Σ_j V_j σ_j W_ij / Σ_j V_j W_ij` (j ∈ {i} ∪ N(i), neither failed nor softening,
-    /// not across a cut; the averaging radius is the kernel's support 2h), as nonlocal damage
+    /// not across a cut; the averaging radius is the kernel's support 2h, or a radius fixed in
+    /// metres with [`nonlocal_radius`](Builder::nonlocal_radius)), as nonlocal damage
     /// models average over an interaction radius (Pijaudier-Cabot & Bažant 1987). It filters
     /// the particle-scale stress noise an irregular packing adds (the relaxed packing's intact
     /// UCS: −14.4 % without it, −1.3 % with it at 0.625 mm, docs/fracture.md); it does not give
@@ -270,6 +273,21 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// the pairs per step when something can fail. Off by default.
     pub fn nonlocal_failure(mut self, on: bool) -> Self {
         self.options.nonlocal_failure = on;
+        self
+    }
+    /// The nonlocal check's averaging radius ℓ \[m\], fixed in metres (issue 16): the average
+    /// `σ̄_i = Σ_j w_ij σ_j / Σ_j w_ij` runs over the particles whose reference positions lie
+    /// closer than ℓ, with `w_ij = W(|X_i − X_j|, ℓ/2) V⁰_j` (the kernel scaled to support ℓ)
+    /// taken once in the reference configuration; the same admission rules as the default
+    /// (i itself, neighbours neither failed nor softening, not across a fissure). Without it
+    /// the radius is the kernel's support 2h, which shrinks with Δx; a fixed ℓ is the nonlocal
+    /// models' internal length (Pijaudier-Cabot & Bažant 1987). Needs
+    /// [`nonlocal_failure`](Builder::nonlocal_failure) and ℓ > Δx
+    /// ([`Error::InvalidParameter`] naming `nonlocal_radius`). Costs 12 B and one weighted sum
+    /// per entry, about `π ℓ²/Δx²` entries per particle, in each failure pass (measured in
+    /// docs/fracture.md, "A fixed averaging radius").
+    pub fn nonlocal_radius(mut self, radius: f64) -> Self {
+        self.options.nonlocal_radius = Some(radius);
         self
     }
     /// Which stress a softening particle records as its band onset σ_0 under the nonlocal
@@ -491,6 +509,7 @@ where
             corrected_momentum: o.corrected_momentum,
             nonlocal_failure: o.nonlocal_failure,
             band_onset: o.band_onset,
+            wide: None,
             hourglass,
             hourglass_e,
             crack_bands: if F::ACTIVE {
@@ -527,6 +546,9 @@ where
             shield: Default::default(),
         };
         sim.shield.on = o.crack_shielding && sim.fracture_on();
+        if let Some(l) = o.nonlocal_radius {
+            sim.wide = sim.wide_average(l, o.nonlocal_failure)?;
+        }
         if let (true, Some(w)) = (F::ACTIVE, o.weibull) {
             sim.fr.strength = if sp.area.is_empty() {
                 w.scales(&vec![dx * dx; sim.st.position.len()])

@@ -298,7 +298,9 @@ where
     /// whether or not the check is on: the kernel average of the total stress (tension-positive)
     /// `σ̄_i = Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`, `V_j = m_j/ρ_j`, over i and those of its
     /// neighbours that are neither failed nor softening and not across a fissure; a failed
-    /// particle gets its own total stress \[Pa\]. Set against [`Self::stress`], it shows what
+    /// particle gets its own total stress \[Pa\]. With a fixed radius
+    /// ([`Builder::nonlocal_radius`](super::Builder::nonlocal_radius)) it is that average,
+    /// weighted in the reference configuration. Set against [`Self::stress`], it shows what
     /// the average does to a concentration (examples/flaw_tip.rs).
     pub fn averaged_stresses(&self) -> Vec<Stress> {
         let src = self.average_sources(&self.st.stress, &self.fr.mode);

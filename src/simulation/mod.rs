@@ -39,6 +39,7 @@
 //! | `builder.rs` | [`Builder`]: plug-in setters and `build` (every check) |
 //! | `passes.rs` | the passes of a step |
 //! | `pairs.rs` | one row's pair sums (neighbours and mirror ghosts) |
+//! | `average.rs` | the nonlocal check's weights over a fixed radius ℓ |
 //! | `diagnostics.rs` | accessors, energies, state digest, pair statistics, profiling |
 //! | `persist.rs` | checkpoint save and restore |
 //! | `shield.rs` | the three-point crack shielding's pass |
@@ -58,6 +59,7 @@ use crate::neighbour::{CellList, NeighbourList, NeighbourSearch};
 use rayon::iter::Either;
 use rayon::prelude::*;
 
+mod average;
 mod builder;
 mod diagnostics;
 mod dummy;
@@ -144,6 +146,9 @@ pub struct Simulation<
     nonlocal_failure: bool,
     /// Which stress a band's onset σ_0 records under the nonlocal check.
     band_onset: crate::damage::BandOnset,
+    /// The nonlocal check's weights over a fixed radius ℓ (`Builder::nonlocal_radius`; `None`:
+    /// the kernel's support 2h over the neighbour list).
+    wide: Option<average::WideAverage>,
     /// Hourglass coefficient α (`Builder::hourglass_control`; 0: off).
     hourglass: f64,
     /// α E per material \[Pa\] (the hourglass stiffness).

@@ -612,7 +612,14 @@ where
     /// neighbourhood, i included (`Builder::nonlocal_failure`): `Σ_j V_j σ_j W_ij / Σ_j V_j W_ij`
     /// with `V_j = m_j/ρ_j`, over the neighbours that are neither failed nor softening (D = 0,
     /// [`AverageSource::admitted`]) and not across a cut.
+    ///
+    /// With a fixed radius ℓ ([`Builder::nonlocal_radius`](super::Builder::nonlocal_radius))
+    /// the sum runs over the reference-configuration weights instead
+    /// ([`Self::wide_averaged_stress`]).
     fn averaged_stress(&self, i: usize, src: &[AverageSource]) -> (Stress, f64) {
+        if let Some(t) = &self.wide {
+            return self.wide_averaged_stress(t, i, src);
+        }
         let me = &src[i];
         let w0 = self.kernel.w(0.0, self.h) * me.mass / me.density;
         let (mut s, mut p, mut wsum) = (me.stress * w0, me.pressure * w0, w0);
@@ -698,9 +705,9 @@ pub(super) struct AverageSource {
     /// Density ρ_j \[kg/m³\].
     density: f64,
     /// Total stress σ_j = s_j − p_j I at t_{n+1} \[Pa\].
-    stress: Stress,
+    pub(super) stress: Stress,
     /// Pressure p_j \[Pa\].
-    pressure: f64,
+    pub(super) pressure: f64,
     /// Whether j enters its neighbours' averages: neither failed nor softening (D = 0).
-    admitted: bool,
+    pub(super) admitted: bool,
 }

@@ -652,3 +652,144 @@ fn the_band_onset_is_the_stress_it_names() {
         "own and checked onsets too close: {recorded:?}"
     );
 }
+
+/// `[failure] nonlocal_radius_m` (`Builder::nonlocal_radius`) averages over a radius fixed in
+/// metres, with weights taken in the reference configuration: at specimen (1)'s flaw at Δx
+/// 2.5 mm loaded to 1.5 MPa, `averaged_stresses` equals, to round-off at every particle, the
+/// sum written out here — `Σ_j w_ij σ_j / Σ_j w_ij` with `w_ij = W(|X_i − X_j|, ℓ/2) V⁰_j` over
+/// i and the intact particles closer than ℓ = 7.5 mm (3 Δx) in the reference positions whose
+/// bond crosses no cut. At the particle with the largest own major stress (the tip) it
+/// differs from the default 2h average by more than 5 %, so a check that ignored the radius
+/// would fail.
+#[test]
+fn a_fixed_averaging_radius_averages_over_it() {
+    use iksph::kernel::{CubicSpline, Kernel};
+    let radius = 7.5e-3;
+    let (built, sim, _) = flaw_tip_at_1_5_mpa(|s| {
+        s.failure.nonlocal = true;
+        s.failure.nonlocal_radius_m = Some(radius);
+    });
+    assert_eq!(built.nonlocal_radius, Some(radius));
+    let x0 = sim.initial_positions();
+    let volume = built.specimen.areas();
+    let modes = sim.failure_modes().expect("failure on");
+    let damage = sim.damage().expect("a crack band");
+    let admitted = |j: usize| !modes[j].is_failed() && damage[j] == 0.0;
+    let h = radius / CubicSpline::SUPPORT;
+    // The zero-thickness cuts the run holds (none here: PDSM flags the flaw's particles, and a
+    // flagged particle is failed, so it is left out as a neighbour).
+    let cuts = built.specimen.cuts();
+    let averaged = sim.averaged_stresses();
+    let mut worst: f64 = 0.0;
+    let mut largest_row = 0;
+    for i in 0..sim.len() {
+        if modes[i].is_failed() {
+            continue;
+        }
+        let (mut s, mut wsum, mut row) = (sim.stress(i) * 0.0, 0.0, 0);
+        for j in 0..sim.len() {
+            let r = (x0[i] - x0[j]).length();
+            let crosses = cuts.iter().any(|f| f.crosses(x0[i], x0[j]));
+            if j == i || (r < radius && admitted(j) && !crosses) {
+                let w = CubicSpline.w(r, h) * volume[j];
+                s += sim.stress(j) * w;
+                wsum += w;
+                row += 1;
+            }
+        }
+        let expected = s * (1.0 / wsum);
+        let scale = expected.xx.abs().max(expected.yy.abs()).max(1.0);
+        let err = [
+            averaged[i].xx - expected.xx,
+            averaged[i].yy - expected.yy,
+            averaged[i].xy - expected.xy,
+        ]
+        .iter()
+        .fold(0.0_f64, |m, e| m.max(e.abs()))
+            / scale;
+        worst = worst.max(err);
+        largest_row = largest_row.max(row);
+    }
+    println!("largest row {largest_row}, worst relative difference {worst:.2e}");
+    assert!(worst < 1e-9, "fixed-radius average off by {worst:.2e}");
+    assert!(largest_row >= 25, "rows too short: {largest_row}");
+    let (_, default, _) = flaw_tip_at_1_5_mpa(|s| s.failure.nonlocal = true);
+    let tip = (0..sim.len())
+        .max_by(|&a, &b| {
+            let major = |i: usize| sim.stress(i).principal().major;
+            major(a).total_cmp(&major(b))
+        })
+        .unwrap();
+    let (fixed, kernel) = (
+        averaged[tip].principal().major,
+        default.averaged_stresses()[tip].principal().major,
+    );
+    println!(
+        "tip particle {tip}: ℓ = 7.5 mm {:.4} MPa, 2h {:.4} MPa",
+        fixed * 1e-6,
+        kernel * 1e-6
+    );
+    assert!(
+        (fixed / kernel - 1.0).abs() > 0.05,
+        "the fixed radius changes nothing at the tip: {fixed} against {kernel}"
+    );
+}
+
+/// `nonlocal_radius` needs the nonlocal check and a radius above Δx: refused at its field in a
+/// scene and by the builder (naming `nonlocal_radius` and the value), never ignored.
+#[test]
+fn the_averaging_radius_needs_the_nonlocal_check_and_more_than_dx() {
+    for (extra, words) in [
+        ("nonlocal_radius_m = 0.005\n", "nonlocal"),
+        (
+            "nonlocal = true\nnonlocal_radius_m = 0.002\n",
+            "larger than dx",
+        ),
+        (
+            "nonlocal = true\nnonlocal_radius_m = -1.0\n",
+            "larger than dx",
+        ),
+    ] {
+        let e = single_flaw_failure(extra)
+            .and_then(|s| s.build())
+            .unwrap_err();
+        println!("{extra}: {e}");
+        assert!(e.field.contains("nonlocal_radius_m"), "{extra}: {e}");
+        assert!(e.to_string().contains(words), "{extra}: {e}");
+    }
+    let b = single_flaw_failure("nonlocal = true\nnonlocal_radius_m = 0.005\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(b.nonlocal_radius, Some(0.005));
+    for (nonlocal, radius, reason) in [
+        (false, 3e-3, "nonlocal_failure"),
+        (true, 1e-3, "larger than dx"),
+        (true, f64::NAN, "larger than dx"),
+    ] {
+        let sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
+        let e = Simulation::builder(sp)
+            .material(
+                Material::elastic(iksph::paper::paper_rock())
+                    .with_failure(iksph::paper::paper_strength()),
+            )
+            .nonlocal_failure(nonlocal)
+            .nonlocal_radius(radius)
+            .build()
+            .err()
+            .expect("refused");
+        println!("{e}");
+        match e {
+            iksph::Error::InvalidParameter {
+                name,
+                value,
+                reason: why,
+            } => {
+                assert_eq!(name, "nonlocal_radius");
+                assert!(value.to_bits() == radius.to_bits(), "{value}");
+                assert!(why.contains(reason), "{why}");
+            }
+            other => panic!("unexpected error {other}"),
+        }
+    }
+}
