@@ -676,8 +676,8 @@ fn a_fixed_averaging_radius_averages_over_it() {
     let damage = sim.damage().expect("a crack band");
     let admitted = |j: usize| !modes[j].is_failed() && damage[j] == 0.0;
     let h = radius / CubicSpline::SUPPORT;
-    // The zero-thickness cuts the run holds (none here: PDSM flags the flaw's particles, and a
-    // flagged particle is failed, so it is left out as a neighbour).
+    // The zero-thickness cuts the run holds (none here: PDSM removes the flaw's particles, so
+    // the flaw is a slot 2 r_d wide, and no bond is cut).
     let cuts = built.specimen.cuts();
     let averaged = sim.averaged_stresses();
     let mut worst: f64 = 0.0;
