@@ -11,8 +11,9 @@ pub(super) fn memory_estimate(n: f64) -> f64 {
 /// `n` particles at spacing `dx` \[m\] with radius `radius` \[m\]: about `π ℓ²/Δx²` entries
 /// of 12 B per particle, and at set-up the neighbour list and per-row lists they are built
 /// from (20 B per entry more).
+/// A row holds at most the n − 1 other particles, however large the radius.
 pub(super) fn wide_average_bytes(n: f64, radius: f64, dx: f64) -> f64 {
-    let entries = std::f64::consts::PI * (radius / dx).powi(2);
+    let entries = (std::f64::consts::PI * (radius / dx).powi(2)).min(n);
     n * entries * (12.0 + 20.0)
 }
 /// Bytes of memory a new run can get: the least of

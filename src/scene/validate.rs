@@ -207,6 +207,22 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
             format!("{l} m: the averaging radius must be finite and larger than dx ({dx} m)"),
         );
     }
+    if let Some(l) = scene.failure.nonlocal_radius_m {
+        // The weights are allocated when the simulation is built: refuse now a radius whose
+        // table would not fit, as the lattice itself is refused (`shape::small_enough`).
+        let n = specimen.len() as f64;
+        let need = super::memory::memory_estimate(n) + super::memory::wide_average_bytes(n, l, dx);
+        if need > 0.8 * memory {
+            return bad(
+                "failure.nonlocal_radius_m",
+                format!(
+                    "{l} m: the averaging weights of {n} particles would need ≈ {:.2} GB with the run, more than 80 % of the {:.2} GB available; use a smaller radius",
+                    need / 1e9,
+                    memory / 1e9
+                ),
+            );
+        }
+    }
     specimen.sort_spatially();
     let (excavations, excavated) = timed_openings(excavations, &specimen)?;
     let walls = walls(scene, &specimen, &rock, dx)?;

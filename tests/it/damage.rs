@@ -793,3 +793,18 @@ fn the_averaging_radius_needs_the_nonlocal_check_and_more_than_dx() {
         }
     }
 }
+
+/// A fixed averaging radius whose weights would not fit in memory is refused at its field
+/// before anything is allocated, with the estimate: specimen (1) at Δx 0.2 mm (≈ 125 000
+/// particles) with ℓ = 1 m puts every particle in every row, ≈ 500 GB of weights.
+#[test]
+fn an_averaging_radius_too_large_for_memory_is_refused() {
+    let mut s = single_flaw_failure("nonlocal = true\nnonlocal_radius_m = 1.0\n").unwrap();
+    s.specimen.dx_m = 2e-4;
+    let e = s.build().unwrap_err();
+    println!("{e}");
+    assert!(e.field.contains("nonlocal_radius_m"), "{e}");
+    assert!(e.to_string().contains("GB"), "{e}");
+    s.failure.nonlocal_radius_m = Some(1e-3);
+    assert!(s.build().is_ok(), "a radius of 5 Δx fits");
+}
