@@ -48,7 +48,8 @@ pub struct Flags {
     #[arg(long)]
     pub residual_friction: Option<f64>,
     /// PDSM search radius r_d [m]: a flaw's aperture is 2 r_d and its tips are half-discs of
-    /// radius r_d (default: the scene's `[pdsm] radius_over_h` × h, which scales with Δx).
+    /// radius r_d (`[pdsm] radius_m`; default: the scene's `radius_over_h` × h, which scales
+    /// with Δx).
     #[arg(long)]
     pub pdsm_radius: Option<f64>,
     /// Output folder [default: out/<example>].
@@ -94,7 +95,8 @@ pub fn scene(name: &str, flags: &Flags) -> (Scene, PathBuf) {
         scene.failure.residual_friction = flags.residual_friction;
     }
     if let Some(r) = flags.pdsm_radius {
-        scene.pdsm.radius_over_h = r / (scene.specimen.h_over_dx * scene.specimen.dx_m);
+        scene.pdsm.radius_over_h = None;
+        scene.pdsm.radius_m = Some(r);
     }
     let out = flags
         .out

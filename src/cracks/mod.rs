@@ -17,9 +17,11 @@
 //!   **width** the area (particles × Δx²) over the length, in Δx; its **orientation** the angle of
 //!   its principal axis from the load axis, in (−90°, 90°], positive when it leans towards +x going
 //!   up; a set shorter than `blob_aspect` (3) widths is a **blob**, not a crack.
-//! - It **touches** a flaw tip when a particle lies within `tip_over_h · h` (2h) of it, a flaw
-//!   when within that of its segment, a face of the specimen when a particle on the specimen's
-//!   surface (away from the flaws) belongs to it.
+//! - It **touches** a flaw tip when a particle lies within `tip_over_h · h` (default 2h) of it, a
+//!   flaw when within that of its segment, a face of the specimen when a particle on the
+//!   specimen's surface (away from the flaws) belongs to it. A scene sets `tip_over_h` to
+//!   r_d/h + 1 for a deleted flaw of PDSM radius r_d, so the zone reaches h past the flaw's
+//!   surface whatever its aperture.
 //! - It **appeared** at the first sample by which `min_size` of its particles had failed,
 //!   connected.
 //! - A **tip**'s crack is the crack of the first particle to fail in the tip's zone; its
@@ -94,7 +96,8 @@ pub struct CrackOptions {
     pub min_size: usize,
     /// Adjacency radius of failed particles in the reference configuration, in Δx (default 1.5).
     pub link_over_dx: f64,
-    /// Radius of a flaw tip's zone (and half-width of a flaw's), in h (default 2).
+    /// Radius of a flaw tip's zone (and half-width of a flaw's), in h (default 2: h past the
+    /// surface of a flaw deleted with PDSM's default radius h).
     pub tip_over_h: f64,
     /// A set shorter than this many widths is a blob (default 3).
     pub blob_aspect: f64,
@@ -556,7 +559,7 @@ pub fn analyse(
     }
     growth.sort_by(|a, b| a.crack.cmp(&b.crack).then(a.step.cmp(&b.step)));
     let peak = record.peak_sample();
-    let tips = tips(&f, fissures, &owner, &id, samples, peak);
+    let tips = tips(&f, fissures, &owner, &id, samples, peak, opts.tip_over_h);
     let coalescence = coalescence(&f, &owner, &id, samples);
     CrackReport {
         cracks,
@@ -628,9 +631,10 @@ fn tips(
     id: &[usize],
     samples: &[Sample],
     peak: Sample,
+    tip_over_h: f64,
 ) -> Vec<Tip> {
     let map = f.map;
-    let radius = 2.0 * map.h;
+    let radius = tip_over_h * map.h;
     let mut out = Vec::new();
     for (k, fissure) in fissures.iter().enumerate() {
         let a = fissure.length();

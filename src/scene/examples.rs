@@ -116,7 +116,7 @@ fn compression_scene(c: &Compression, description: &str) -> Scene {
     let mut s = base_scene(c.name, description, rectangle(c.width, c.height, c.dx));
     s.material = material_of(&c.rock);
     s.failure = failure_of(&c.strength, c.crack_band.as_ref());
-    s.pdsm.radius_over_h = c.pdsm_radius_over_h;
+    s.pdsm.radius_over_h = Some(c.pdsm_radius_over_h);
     s.fissures = c.fissures.iter().map(segment).collect();
     s.platens = Some(PlatenSpec {
         speed_m_s: c.platen_speed,

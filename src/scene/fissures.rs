@@ -7,14 +7,34 @@ use crate::fissure::{Fissure, Pdsm, PdsmAction};
 use crate::math::Vector;
 use crate::specimen::Specimen;
 
+/// What PDSM seeded: the fissures, the particles it marked, and the radius of a flaw tip's zone
+/// for the crack analytics over h.
+pub(super) struct Seeded {
+    pub fissures: Vec<Fissure>,
+    pub marked: usize,
+    pub tip_over_h: f64,
+}
+
+/// PDSM's search radius r_d \[m\]: `[pdsm] radius_m`, or `radius_over_h · h` (default h).
+fn search_radius(p: &super::spec::PdsmSpec, h: f64) -> Check<f64> {
+    match (p.radius_m, p.radius_over_h) {
+        (Some(_), Some(_)) => bad(
+            "pdsm.radius_m",
+            "give either radius_m (fixed in metres) or radius_over_h (scaling with h), not both",
+        ),
+        (Some(r), None) => positive("pdsm.radius_m", r),
+        (None, Some(k)) => Ok(positive("pdsm.radius_over_h", k)? * h),
+        (None, None) => Ok(h),
+    }
+}
+
 /// Every fissure of the scene (explicit, then generated), seeded into `specimen` by PDSM with
-/// radius `radius_over_h · h`; returns the fissures and the particles PDSM marked.
-pub(super) fn seed(
-    scene: &Scene,
-    specimen: &mut Specimen,
-    failure: bool,
-    h: f64,
-) -> Check<(Vec<Fissure>, usize)> {
+/// radius r_d ([`search_radius`]).
+///
+/// A flaw tip's zone for the crack analytics reaches h past the flaw's surface: radius
+/// r_d + h when PDSM deletes or flags the flaw's particles (the surface lies r_d from the
+/// segment), 2h when it cuts bonds (no aperture); with the default r_d = h both are 2h.
+pub(super) fn seed(scene: &Scene, specimen: &mut Specimen, failure: bool, h: f64) -> Check<Seeded> {
     let dx = specimen.dx();
     let mut fissures = Vec::new();
     for (k, fs) in scene.fissures.iter().enumerate() {
@@ -25,15 +45,23 @@ pub(super) fn seed(
         fissures.extend(fissure_set(&format!("fissure_sets[{k}]"), set, lo, hi, dx)?);
     }
     let p = &scene.pdsm;
-    let r = positive("pdsm.radius_over_h", p.radius_over_h)? * h;
+    let r = search_radius(p, h)?;
     if !failure && p.action != PdsmActionKind::Delete && !fissures.is_empty() {
         return bad(
             "pdsm.action",
             "flag and cut need a failure criterion (failure.criterion = \"mohr_coulomb\"); without one they would have no effect",
         );
     }
+    let tip_over_h = match p.action {
+        PdsmActionKind::Cut => 2.0,
+        PdsmActionKind::Delete | PdsmActionKind::Flag => r / h + 1.0,
+    };
     if fissures.is_empty() {
-        return Ok((fissures, 0));
+        return Ok(Seeded {
+            fissures,
+            marked: 0,
+            tip_over_h,
+        });
     }
     let action = match p.action {
         PdsmActionKind::Delete => PdsmAction::Delete,
@@ -56,7 +84,11 @@ pub(super) fn seed(
             }
             e => ("fissures".to_string(), e.to_string()),
         })?;
-    Ok((fissures, report.marked))
+    Ok(Seeded {
+        fissures,
+        marked: report.marked,
+        tip_over_h,
+    })
 }
 
 fn fissure(field: &str, f: &FissureSpec) -> Check<Fissure> {

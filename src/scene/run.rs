@@ -5,7 +5,7 @@ use super::frames::Frames;
 use super::validate::Built;
 use super::{Scene, SceneError};
 use crate::checkpoint::{CheckpointError, Decoder, Encoder};
-use crate::cracks::{CrackOptions, FailureMap};
+use crate::cracks::FailureMap;
 use crate::files::write_atomic;
 use crate::loading::Curve;
 use crate::loading::{Loading, Record, Sample};
@@ -522,7 +522,7 @@ impl Job<'_> {
                     m,
                     &built.fissures,
                     record,
-                    &CrackOptions::default(),
+                    &built.crack_options,
                     built.curve == Curve::AxialStress,
                 )
             });

@@ -351,9 +351,14 @@ pub enum PdsmActionKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PdsmSpec {
-    /// Search radius r_d over h (the paper: 1).
-    #[serde(default = "one")]
-    pub radius_over_h: f64,
+    /// Search radius r_d over h (the paper: 1, the default when neither this nor `radius_m` is
+    /// given). It scales with Δx, and so does the aperture 2 r_d of a deleted flaw.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_over_h: Option<f64>,
+    /// Search radius r_d in metres, fixed whatever Δx (instead of `radius_over_h`): a deleted
+    /// flaw then keeps its aperture 2 r_d under refinement.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
     /// `delete` (default), `flag` or `cut`.
     #[serde(default)]
     pub action: PdsmActionKind,
@@ -362,7 +367,8 @@ pub struct PdsmSpec {
 impl Default for PdsmSpec {
     fn default() -> Self {
         Self {
-            radius_over_h: 1.0,
+            radius_over_h: None,
+            radius_m: None,
             action: PdsmActionKind::Delete,
         }
     }

@@ -86,6 +86,9 @@ pub struct Built {
     pub pdsm_marked: usize,
     /// Every fissure (explicit, then generated).
     pub fissures: Vec<Fissure>,
+    /// The crack analytics' settings: a flaw tip's zone reaches h past the flaw's surface
+    /// (`tip_over_h` = r_d/h + 1 for a deleted or flagged flaw, 2 for a cut one).
+    pub crack_options: crate::cracks::CrackOptions,
     /// Elastic constants.
     pub rock: Elastic,
     /// Equation of state.
@@ -150,8 +153,11 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     let weibull = weibull(scene, strength.is_some(), dx)?;
     let friction = friction(scene, strength.is_some())?;
     let (mut specimen, size) = super::shape::shape(scene, dx, memory)?;
-    let (fissures, pdsm_marked) =
-        super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
+    let super::fissures::Seeded {
+        fissures,
+        marked: pdsm_marked,
+        tip_over_h,
+    } = super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
     if specimen.is_empty() {
         return bad("specimen", "holds no particles after PDSM");
     }
@@ -239,6 +245,10 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         specimen,
         pdsm_marked,
         fissures,
+        crack_options: crate::cracks::CrackOptions {
+            tip_over_h,
+            ..Default::default()
+        },
         rock,
         eos,
         strength,

@@ -370,3 +370,50 @@ fn growth_history_follows_a_growing_crack() {
     }
     assert!((g[39].length_m - report.cracks[0].length_m).abs() < 1e-12);
 }
+
+/// A flaw deleted as a wide slot (PDSM radius r_d = 2h, as a flaw of fixed aperture has at a
+/// finer Δx): its wing starts at the slot's surface, 2.6h from the tip, outside the default
+/// zone of 2h, so the default options attach no crack to the tip; with the zone reaching h past
+/// the surface (`tip_over_h` = r_d/h + 1, what a scene sets) the tip has its wing: vertical,
+/// 30 mm from the tip to its far end. The other tip grew nothing either way.
+#[test]
+fn a_tip_zone_reaches_past_a_wide_slot() {
+    let flaw = Fissure::new(Vector::new(0.040, 0.040), Vector::new(0.050, 0.050)).unwrap();
+    let h = 1.2 * DX;
+    let r = 2.0 * h;
+    let wing = |p: Vector| (50.5e-3..=52.0e-3).contains(&p.x) && (52.5e-3..=80.0e-3).contains(&p.y);
+    let (x, modes, times) = lattice(wing);
+    // PDSM deleted the slot's particles.
+    let keep: Vec<usize> = (0..x.len()).filter(|&i| flaw.distance(x[i]) > r).collect();
+    let x: Vec<Vector> = keep.iter().map(|&i| x[i]).collect();
+    let modes: Vec<FailureMode> = keep.iter().map(|&i| modes[i]).collect();
+    let times: Vec<f64> = keep.iter().map(|&i| times[i]).collect();
+    let nearest = x
+        .iter()
+        .zip(&modes)
+        .filter(|(_, m)| m.is_failed())
+        .map(|(p, _)| (*p - flaw.b).length())
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest > 2.0 * h && nearest < r + h, "{nearest}");
+    let map = FailureMap {
+        positions: &x,
+        modes: &modes,
+        times: &times,
+        dx: DX,
+        h,
+    };
+    let default = analyse(&map, &[flaw], &record(), &CrackOptions::default(), false);
+    assert_eq!(default.tips[1].crack, None);
+    let opts = CrackOptions {
+        tip_over_h: r / h + 1.0,
+        ..CrackOptions::default()
+    };
+    let wide = analyse(&map, &[flaw], &record(), &opts, false);
+    let tip = &wide.tips[1];
+    println!("{tip:?}");
+    assert!(tip.crack.is_some(), "{tip:?}");
+    let length = tip.length_at_end_m.expect("a length");
+    assert!((length - 0.030).abs() < 2.0 * DX, "{length}");
+    assert!(tip.far_direction_deg.expect("a far direction").abs() < 2.0);
+    assert_eq!(wide.tips[0].crack, None);
+}

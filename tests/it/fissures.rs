@@ -262,3 +262,69 @@ fn tiny_pdsm_radius_does_not_overflow_the_grid() {
     // No particle lies within 1e-300 m of the fissure: a typed error, not a panic.
     assert!(s.seed_fissures(&[f], &Pdsm::new(1e-300)).is_err());
 }
+
+/// `[pdsm] radius_m` fixes PDSM's radius in metres whatever Δx: specimen (1)'s scene with
+/// `radius_m = 3 mm` removes the same particles as `radius_over_h = r/h` at Δx 2.5 and 1.25 mm
+/// (2h and 4h there), and the crack analytics' tip zone then reaches h past the flaw's surface
+/// (`tip_over_h` = r/h + 1; 2 with the default radius h, and 2 for a cut flaw, which has no
+/// aperture). Both fields together, or a radius that is not positive, are refused at
+/// `pdsm.radius_m`.
+#[test]
+fn a_pdsm_radius_in_metres_keeps_the_flaw_aperture() {
+    use iksph::scene::{PdsmActionKind, Scene};
+    let r = 3e-3;
+    for dx in [1.25e-3, 0.625e-3] {
+        let mut s = Scene::example("single_flaw").unwrap();
+        s.specimen.dx_m = dx;
+        let h = s.specimen.h_over_dx * dx;
+        let default = s.build().unwrap();
+        assert_eq!(default.crack_options.tip_over_h, 2.0);
+        s.pdsm.radius_over_h = None;
+        s.pdsm.radius_m = Some(r);
+        let fixed = s.build().unwrap();
+        s.pdsm.radius_m = None;
+        s.pdsm.radius_over_h = Some(r / h);
+        let scaled = s.build().unwrap();
+        println!(
+            "dx {dx}: {} marked with radius_m (r/h {:.2}), {} with radius_over_h, {} by default",
+            fixed.pdsm_marked,
+            r / h,
+            scaled.pdsm_marked,
+            default.pdsm_marked
+        );
+        assert_eq!(fixed.pdsm_marked, scaled.pdsm_marked);
+        assert_eq!(
+            fixed.specimen.positions(),
+            scaled.specimen.positions(),
+            "dx {dx}"
+        );
+        assert!(fixed.pdsm_marked > default.pdsm_marked);
+        assert!((fixed.crack_options.tip_over_h - (r / h + 1.0)).abs() < 1e-12);
+        s.pdsm.action = PdsmActionKind::Cut;
+        assert_eq!(s.build().unwrap().crack_options.tip_over_h, 2.0);
+    }
+    for (over_h, metres) in [
+        (Some(1.0), Some(r)),
+        (None, Some(0.0)),
+        (None, Some(f64::NAN)),
+    ] {
+        let mut s = Scene::example("single_flaw").unwrap();
+        s.specimen.dx_m = 2.5e-3;
+        s.pdsm.radius_over_h = over_h;
+        s.pdsm.radius_m = metres;
+        let e = s.build().unwrap_err();
+        println!("{e}");
+        assert_eq!(e.field, "pdsm.radius_m", "{e}");
+    }
+    // And from a scene file: the field parses, and the written scene keeps it.
+    let mut s = Scene::example("single_flaw").unwrap();
+    s.pdsm.radius_over_h = None;
+    s.pdsm.radius_m = Some(r);
+    let text = s.to_toml();
+    assert!(text.contains("radius_m = 0.003"), "{text}");
+    assert!(!text.contains("radius_over_h"), "{text}");
+    assert_eq!(
+        Scene::parse(&text, "pdsm.toml").unwrap().pdsm.radius_m,
+        Some(r)
+    );
+}
