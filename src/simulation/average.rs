@@ -12,7 +12,8 @@
 //! [`Builder::nonlocal_radius`]: super::Builder::nonlocal_radius
 
 use super::Simulation;
-use super::passes::AverageSource;
+use super::builder::near_fissures;
+use super::passes::{AverageSource, WeightedSum};
 use crate::coupling::Coupling;
 use crate::effects::Effect;
 use crate::eos::EquationOfState;
@@ -79,28 +80,25 @@ where
         i: usize,
         src: &[AverageSource],
     ) -> (Stress, f64) {
-        let me = &src[i];
-        let w0 = t.own(i);
-        let (mut s, mut p, mut wsum) = (me.stress * w0, me.pressure * w0, w0);
+        let mut sum = WeightedSum::of(&src[i], t.own(i));
         let (index, weight) = t.row(i);
         for (&j, &w) in index.iter().zip(weight) {
             let o = &src[j as usize];
             if o.admitted {
-                s += o.stress * w;
-                p += o.pressure * w;
-                wsum += w;
+                sum.add(o, w);
             }
         }
-        (s * (1.0 / wsum), p / wsum)
+        sum.mean()
     }
 }
 
 /// The weights of the fixed-radius average, one CSR row per particle (its neighbours, i
-/// itself apart). About `π ℓ²/Δx²` entries per row at 12 B each.
+/// itself apart). About `π ℓ²/Δx²` entries per row at 12 B each, and 8 B per row.
 #[derive(Clone, Debug, Default)]
 pub(super) struct WideAverage {
-    /// Row i's entries are `offsets[i]..offsets[i + 1]`.
-    offsets: Vec<u32>,
+    /// Row i's entries are `offsets[i]..offsets[i + 1]` (usize: a table may hold more than
+    /// 2³² entries).
+    offsets: Vec<usize>,
     /// Neighbour index j of each entry.
     index: Vec<u32>,
     /// `w_ij = W(|X_ij|, ℓ/S) V⁰_j` of each entry \[1\].
@@ -122,16 +120,22 @@ impl WideAverage {
         let mut list = NeighbourList::default();
         CellList::default().build(x, radius, &mut list);
         let h = radius / K::SUPPORT;
-        let near = |p: Vector| -> Vec<&Fissure> {
-            fissures.iter().filter(|f| f.distance(p) < radius).collect()
+        let (near_offsets, near_ids) = near_fissures(x, fissures, radius);
+        let near = |i: usize| match near_offsets.get(i..i + 2) {
+            Some(&[a, b]) => &near_ids[a as usize..b as usize],
+            _ => &[],
         };
         let rows: Vec<Vec<(u32, f64)>> = (0..x.len())
             .into_par_iter()
             .map(|i| {
-                let cuts = near(x[i]);
+                let cuts = near(i);
                 list.row(i)
                     .iter()
-                    .filter(|&&j| !cuts.iter().any(|f| f.crosses(x[i], x[j as usize])))
+                    .filter(|&&j| {
+                        !cuts
+                            .iter()
+                            .any(|&k| fissures[k as usize].crosses(x[i], x[j as usize]))
+                    })
                     .map(|&j| {
                         let j_ = j as usize;
                         (j, kernel.w((x[i] - x[j_]).length(), h) * volume[j_])
@@ -152,7 +156,7 @@ impl WideAverage {
                 out.index.push(j);
                 out.weight.push(w);
             }
-            out.offsets.push(out.index.len() as u32);
+            out.offsets.push(out.index.len());
         }
         out
     }
@@ -160,7 +164,7 @@ impl WideAverage {
     /// Row i: its neighbours' indices and weights.
     #[inline]
     pub fn row(&self, i: usize) -> (&[u32], &[f64]) {
-        let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        let (a, b) = (self.offsets[i], self.offsets[i + 1]);
         (&self.index[a..b], &self.weight[a..b])
     }
 

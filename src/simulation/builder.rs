@@ -812,7 +812,11 @@ fn initial_state<E: EquationOfState, F>(
 
 /// Per particle, the fissures within `radius` of its position (CSR offsets, ids); empty when there
 /// are no fissures.
-fn near_fissures(x: &[Vector], fissures: &[Fissure], radius: f64) -> (Vec<u32>, Vec<u32>) {
+pub(super) fn near_fissures(
+    x: &[Vector],
+    fissures: &[Fissure],
+    radius: f64,
+) -> (Vec<u32>, Vec<u32>) {
     if fissures.is_empty() {
         return (Vec::new(), Vec::new());
     }

@@ -621,8 +621,7 @@ where
             return self.wide_averaged_stress(t, i, src);
         }
         let me = &src[i];
-        let w0 = self.kernel.w(0.0, self.h) * me.mass / me.density;
-        let (mut s, mut p, mut wsum) = (me.stress * w0, me.pressure * w0, w0);
+        let mut sum = WeightedSum::of(me, self.kernel.w(0.0, self.h) * me.mass / me.density);
         let cuts = self.cuts_near(i);
         for &j in self.nl.row(i) {
             let j = j as usize;
@@ -630,12 +629,12 @@ where
             if !o.admitted || (!cuts.is_empty() && self.crosses_any(cuts, i, j)) {
                 continue;
             }
-            let w = self.kernel.w((me.x - o.x).length(), self.h) * o.mass / o.density;
-            s += o.stress * w;
-            p += o.pressure * w;
-            wsum += w;
+            sum.add(
+                o,
+                self.kernel.w((me.x - o.x).length(), self.h) * o.mass / o.density,
+            );
         }
-        (s * (1.0 / wsum), p / wsum)
+        sum.mean()
     }
 
     /// The numerical-health check: the first non-finite velocity, position, density, stress or
@@ -710,4 +709,41 @@ pub(super) struct AverageSource {
     pub(super) pressure: f64,
     /// Whether j enters its neighbours' averages: neither failed nor softening (D = 0).
     pub(super) admitted: bool,
+}
+
+/// The running sums of a weighted stress average: `Σ w σ`, `Σ w p` and `Σ w`, in the order the
+/// terms are added (the kernel average and the fixed-radius one share it).
+pub(super) struct WeightedSum {
+    stress: Stress,
+    pressure: f64,
+    weight: f64,
+}
+
+impl WeightedSum {
+    /// The sums holding one term, `o` with weight `w`.
+    #[inline]
+    pub(super) fn of(o: &AverageSource, w: f64) -> Self {
+        Self {
+            stress: o.stress * w,
+            pressure: o.pressure * w,
+            weight: w,
+        }
+    }
+
+    /// Add `o` with weight `w`.
+    #[inline]
+    pub(super) fn add(&mut self, o: &AverageSource, w: f64) {
+        self.stress += o.stress * w;
+        self.pressure += o.pressure * w;
+        self.weight += w;
+    }
+
+    /// The weighted means `(σ̄, p̄)`.
+    #[inline]
+    pub(super) fn mean(self) -> (Stress, f64) {
+        (
+            self.stress * (1.0 / self.weight),
+            self.pressure / self.weight,
+        )
+    }
 }
