@@ -76,6 +76,7 @@ pub mod kernel;
 pub mod loading;
 pub mod material;
 mod math;
+mod memory;
 pub mod neighbour;
 pub mod opening;
 pub mod paper;

@@ -1,4 +1,5 @@
-//! Memory: what a run of n particles needs, and what this process can get.
+//! Memory: what a run of n particles needs (what this process can get is
+//! [`crate::memory::available_memory`]).
 
 /// Memory estimate per particle (measured 1.0–1.1 KB peak RSS, docs/performance.md).
 pub(super) const BYTES_PER_PARTICLE: u64 = 1200;
@@ -6,53 +7,4 @@ pub(super) const BYTES_PER_PARTICLE: u64 = 1200;
 /// 20 MB for the process.
 pub(super) fn memory_estimate(n: f64) -> f64 {
     n * BYTES_PER_PARTICLE as f64 + 20e6
-}
-/// Bytes the nonlocal check's fixed-radius weights (`Builder::nonlocal_radius`) add to a run of
-/// `n` particles at spacing `dx` \[m\] with radius `radius` \[m\]: about `π ℓ²/Δx²` entries
-/// of 12 B per particle, and at set-up the neighbour list and per-row lists they are built
-/// from (20 B per entry more).
-/// A row holds at most the n − 1 other particles, however large the radius.
-pub(super) fn wide_average_bytes(n: f64, radius: f64, dx: f64) -> f64 {
-    let entries = (std::f64::consts::PI * (radius / dx).powi(2)).min(n);
-    n * entries * (12.0 + 20.0)
-}
-/// Bytes of memory a new run can get: the least of
-/// - `MemAvailable` of /proc/meminfo;
-/// - `CommitLimit − Committed_AS` where the kernel refuses to overcommit
-///   (`/proc/sys/vm/overcommit_memory` = 2: a larger allocation fails outright);
-/// - the cgroup's limit less its usage (`memory.max − memory.current`, cgroup v2, or
-///   `memory.limit_in_bytes − memory.usage_in_bytes`, v1), where one is set;
-///
-/// 16 GB where none of these can be read (not Linux).
-pub fn available_memory() -> f64 {
-    let read = |path: &str| std::fs::read_to_string(path).ok();
-    let number = |path: &str| read(path).and_then(|s| s.trim().parse::<f64>().ok());
-    let meminfo = read("/proc/meminfo").unwrap_or_default();
-    let kib = |key: &str| {
-        let line = meminfo.lines().find(|l| l.starts_with(key))?;
-        let v: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-        Some(v * 1024.0)
-    };
-    let strict = read("/proc/sys/vm/overcommit_memory")
-        .as_deref()
-        .map(str::trim)
-        == Some("2");
-    let commit = kib("CommitLimit:")
-        .zip(kib("Committed_AS:"))
-        .filter(|_| strict)
-        .map(|(limit, used)| limit - used);
-    // `memory.max` reads "max" where no limit is set: no number, no bound.
-    let cgroup_v2 = number("/sys/fs/cgroup/memory.max")
-        .zip(number("/sys/fs/cgroup/memory.current"))
-        .map(|(limit, used)| limit - used);
-    let cgroup_v1 = number("/sys/fs/cgroup/memory/memory.limit_in_bytes")
-        .zip(number("/sys/fs/cgroup/memory/memory.usage_in_bytes"))
-        .map(|(limit, used)| limit - used);
-    [kib("MemAvailable:"), commit, cgroup_v2, cgroup_v1]
-        .into_iter()
-        .flatten()
-        .filter(|v| v.is_finite())
-        .reduce(f64::min)
-        .unwrap_or(16e9)
-        .max(0.0)
 }

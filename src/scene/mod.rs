@@ -64,8 +64,8 @@ mod shape;
 mod spec;
 mod validate;
 
+pub use crate::memory::available_memory;
 pub use dispatch::SceneSim;
-pub use memory::available_memory;
 pub use plan::{Plan, human_seconds};
 #[cfg(feature = "report")]
 pub use run::{

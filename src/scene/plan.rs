@@ -216,7 +216,7 @@ impl Built {
             steps_from: from,
             estimated_memory_bytes: (memory_estimate(n as f64)
                 + self.nonlocal_radius.map_or(0.0, |l| {
-                    super::memory::wide_average_bytes(n as f64, l, self.specimen.dx)
+                    crate::simulation::wide_average_bytes(n as f64, l, self.specimen.dx)
                 })) as u64,
             estimated_seconds: seconds,
             threads,

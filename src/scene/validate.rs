@@ -217,7 +217,8 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         // The weights are allocated when the simulation is built: refuse now a radius whose
         // table would not fit, as the lattice itself is refused (`shape::small_enough`).
         let n = specimen.len() as f64;
-        let need = super::memory::memory_estimate(n) + super::memory::wide_average_bytes(n, l, dx);
+        let need =
+            super::memory::memory_estimate(n) + crate::simulation::wide_average_bytes(n, l, dx);
         if need > 0.8 * memory {
             return bad(
                 "failure.nonlocal_radius_m",

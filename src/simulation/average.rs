@@ -55,6 +55,12 @@ where
         if !F::ACTIVE {
             return Ok(None);
         }
+        let n = self.de.mass.len() as f64;
+        if wide_average_bytes(n, radius, self.dx) > 0.8 * crate::memory::available_memory() {
+            return Err(refuse(
+                "its weights would not fit in the memory available (about n · π ℓ²/Δx² entries of 32 B while they are built)",
+            ));
+        }
         let volume: Vec<f64> = self
             .de
             .mass
@@ -90,6 +96,16 @@ where
         }
         sum.mean()
     }
+}
+
+/// Bytes the nonlocal check's fixed-radius weights ([`super::Builder::nonlocal_radius`]) add to
+/// a run of `n` particles at spacing `dx` \[m\] with radius `radius` \[m\]: about `π ℓ²/Δx²`
+/// entries of 12 B per particle, and at set-up the neighbour list and per-row lists they are
+/// built from (20 B per entry more). A row holds at most the n − 1 other particles, however
+/// large the radius.
+pub(crate) fn wide_average_bytes(n: f64, radius: f64, dx: f64) -> f64 {
+    let entries = (std::f64::consts::PI * (radius / dx).powi(2)).min(n);
+    n * entries * (12.0 + 20.0)
 }
 
 /// The weights of the fixed-radius average, one CSR row per particle (its neighbours, i

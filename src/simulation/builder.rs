@@ -282,8 +282,8 @@ impl<K, E, F, N, C, X> Builder<K, E, F, N, C, X> {
     /// (i itself, neighbours neither failed nor softening, not across a fissure). Without it
     /// the radius is the kernel's support 2h, which shrinks with Δx; a fixed ℓ is the nonlocal
     /// models' internal length (Pijaudier-Cabot & Bažant 1987). Needs
-    /// [`nonlocal_failure`](Builder::nonlocal_failure) and ℓ > Δx
-    /// ([`Error::InvalidParameter`] naming `nonlocal_radius`). Costs 12 B and one weighted sum
+    /// [`nonlocal_failure`](Builder::nonlocal_failure), ℓ > Δx, and weights that fit in 80 % of
+    /// the memory available ([`Error::InvalidParameter`] naming `nonlocal_radius`). Costs 12 B and one weighted sum
     /// per entry, about `π ℓ²/Δx²` entries per particle, in each failure pass (measured in
     /// docs/fracture.md, "A fixed averaging radius").
     pub fn nonlocal_radius(mut self, radius: f64) -> Self {

@@ -69,6 +69,7 @@ mod persist;
 mod shield;
 mod view;
 
+pub(crate) use average::wide_average_bytes;
 pub use builder::Builder;
 pub use diagnostics::{PairStatistics, PassTimes};
 pub use view::SimulationView;

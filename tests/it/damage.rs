@@ -796,7 +796,8 @@ fn the_averaging_radius_needs_the_nonlocal_check_and_more_than_dx() {
 
 /// A fixed averaging radius whose weights would not fit in memory is refused at its field
 /// before anything is allocated, with the estimate: specimen (1) at Δx 0.2 mm (≈ 125 000
-/// particles) with ℓ = 1 m puts every particle in every row, ≈ 500 GB of weights.
+/// particles) with ℓ = 1 m puts every particle in every row, ≈ 500 GB of weights; and by the
+/// builder.
 #[test]
 fn an_averaging_radius_too_large_for_memory_is_refused() {
     let mut s = single_flaw_failure("nonlocal = true\nnonlocal_radius_m = 1.0\n").unwrap();
@@ -807,4 +808,30 @@ fn an_averaging_radius_too_large_for_memory_is_refused() {
     assert!(e.to_string().contains("GB"), "{e}");
     s.failure.nonlocal_radius_m = Some(1e-3);
     assert!(s.build().is_ok(), "a radius of 5 Δx fits");
+    // The builder refuses it too (naming `nonlocal_radius`), rather than abort the process
+    // when the allocation fails: 100 × 50 mm at 0.2 mm, every particle in every row.
+    let sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.1, 0.05), 2e-4).unwrap();
+    let builder = |radius: f64| {
+        Simulation::builder(sp.clone())
+            .material(
+                Material::elastic(iksph::paper::paper_rock())
+                    .with_failure(iksph::paper::paper_strength()),
+            )
+            .nonlocal_failure(true)
+            .nonlocal_radius(radius)
+            .build()
+    };
+    match builder(1.0).err().expect("refused") {
+        iksph::Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => {
+            println!("{name} = {value}: {reason}");
+            assert_eq!(name, "nonlocal_radius");
+            assert_eq!(value, 1.0);
+            assert!(reason.contains("memory"), "{reason}");
+        }
+        other => panic!("unexpected error {other}"),
+    }
 }
