@@ -768,29 +768,36 @@ fn the_averaging_radius_needs_the_nonlocal_check_and_more_than_dx() {
         (true, f64::NAN, "larger than dx"),
     ] {
         let sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.01, 0.01), 1e-3).unwrap();
-        let e = Simulation::builder(sp)
-            .material(
-                Material::elastic(iksph::paper::paper_rock())
-                    .with_failure(iksph::paper::paper_strength()),
-            )
-            .nonlocal_failure(nonlocal)
-            .nonlocal_radius(radius)
-            .build()
-            .err()
-            .expect("refused");
-        println!("{e}");
-        match e {
-            iksph::Error::InvalidParameter {
-                name,
-                value,
-                reason: why,
-            } => {
-                assert_eq!(name, "nonlocal_radius");
-                assert!(value.to_bits() == radius.to_bits(), "{value}");
-                assert!(why.contains(reason), "{why}");
-            }
-            other => panic!("unexpected error {other}"),
+        assert_radius_refused(sp, nonlocal, radius, reason);
+    }
+}
+
+/// The builder refuses `nonlocal_radius(radius)` on `sp` (with the nonlocal check `nonlocal`)
+/// with `Error::InvalidParameter` naming `nonlocal_radius` and the value, its reason holding
+/// `reason`.
+fn assert_radius_refused(sp: Specimen, nonlocal: bool, radius: f64, reason: &str) {
+    let e = Simulation::builder(sp)
+        .material(
+            Material::elastic(iksph::paper::paper_rock())
+                .with_failure(iksph::paper::paper_strength()),
+        )
+        .nonlocal_failure(nonlocal)
+        .nonlocal_radius(radius)
+        .build()
+        .err()
+        .expect("refused");
+    println!("{e}");
+    match e {
+        iksph::Error::InvalidParameter {
+            name,
+            value,
+            reason: why,
+        } => {
+            assert_eq!(name, "nonlocal_radius");
+            assert!(value.to_bits() == radius.to_bits(), "{value}");
+            assert!(why.contains(reason), "{why}");
         }
+        other => panic!("unexpected error {other}"),
     }
 }
 
@@ -811,27 +818,5 @@ fn an_averaging_radius_too_large_for_memory_is_refused() {
     // The builder refuses it too (naming `nonlocal_radius`), rather than abort the process
     // when the allocation fails: 100 × 50 mm at 0.2 mm, every particle in every row.
     let sp = Specimen::rectangle(Vector::ZERO, Vector::new(0.1, 0.05), 2e-4).unwrap();
-    let builder = |radius: f64| {
-        Simulation::builder(sp.clone())
-            .material(
-                Material::elastic(iksph::paper::paper_rock())
-                    .with_failure(iksph::paper::paper_strength()),
-            )
-            .nonlocal_failure(true)
-            .nonlocal_radius(radius)
-            .build()
-    };
-    match builder(1.0).err().expect("refused") {
-        iksph::Error::InvalidParameter {
-            name,
-            value,
-            reason,
-        } => {
-            println!("{name} = {value}: {reason}");
-            assert_eq!(name, "nonlocal_radius");
-            assert_eq!(value, 1.0);
-            assert!(reason.contains("memory"), "{reason}");
-        }
-        other => panic!("unexpected error {other}"),
-    }
+    assert_radius_refused(sp, true, 1.0, "memory");
 }
