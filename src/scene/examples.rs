@@ -68,7 +68,11 @@ fn base_scene(name: &str, description: &str, specimen: SpecimenSpec) -> Scene {
         specimen,
         material: material_of(&crate::paper::paper_rock()),
         failure: FailureSpec::default(),
-        pdsm: PdsmSpec::default(),
+        // The bundled scenes state the paper's r_d = h (scaling with Δx) explicitly.
+        pdsm: PdsmSpec {
+            radius_over_h: Some(1.0),
+            ..PdsmSpec::default()
+        },
         fissures: Vec::new(),
         fissure_sets: Vec::new(),
         openings: Vec::new(),
