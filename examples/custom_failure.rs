@@ -19,7 +19,7 @@
 //! Run: `cargo run --release --example custom_failure`
 use clap::Parser;
 use iksph::coupling::StressDegradation;
-use iksph::cracks::{CrackOptions, FailureMap, analyse};
+use iksph::cracks::{FailureMap, analyse};
 use iksph::effects::{ArtificialViscosity, CrackContact};
 use iksph::failure::{FailureCriterion, FailureInput, FailureMode};
 use iksph::loading::{Curve, LoadingOptions};
@@ -140,7 +140,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     extra.insert("removed_by_pdsm".into(), pdsm.marked.into());
     // The crack analytics work on any simulation, whatever its criterion.
     let map = FailureMap::of(&sim).ok_or("the Hoek–Brown run holds failure state")?;
-    let cracks = analyse(&map, &test.fissures, &rec, &CrackOptions::default(), true);
+    let cracks = analyse(&map, &test.fissures, &rec, &test.crack_options(), true);
     for tip in &cracks.tips {
         println!(
             "tip {}.{}: initiation at {:.2} MPa ({:.2} of the peak), initial angle {:.0}° from the flaw, far direction {:.0}° from the load axis",

@@ -80,7 +80,7 @@ pub use paths::connects;
 pub use thresholds::{Thresholds, thresholds};
 
 use crate::failure::FailureMode;
-use crate::fissure::Fissure;
+use crate::fissure::{Fissure, Pdsm, PdsmAction};
 use crate::loading::{Record, Sample};
 use crate::math::Vector;
 use crate::simulation::SimulationView;
@@ -110,6 +110,34 @@ impl Default for CrackOptions {
             link_over_dx: 1.5,
             tip_over_h: 2.0,
             blob_aspect: 3.0,
+        }
+    }
+}
+
+impl CrackOptions {
+    /// The default options with a flaw tip's zone reaching h past the surface of the flaws that
+    /// `pdsm` seeds, for smoothing length `h` \[m\]: `tip_over_h` = r_d/h + 1 where PDSM deletes
+    /// or flags the flaw's particles (the surface of the slot, of aperture 2 r_d, lies r_d from
+    /// the segment), 2 where it cuts bonds (no aperture). With PDSM's default r_d = h both are
+    /// the default 2. A wing starts at the slot's surface, so a zone narrower than r_d + h
+    /// attaches no crack to the tip of a wide slot.
+    ///
+    /// ```
+    /// use iksph::{cracks::CrackOptions, fissure::{Pdsm, PdsmAction}};
+    /// let h = 1.3e-3;
+    /// assert_eq!(CrackOptions::for_pdsm(&Pdsm::new(h), h), CrackOptions::default());
+    /// assert_eq!(CrackOptions::for_pdsm(&Pdsm::new(2.0 * h), h).tip_over_h, 3.0);
+    /// let cut = Pdsm::new(2.0 * h).with_action(PdsmAction::Cut);
+    /// assert_eq!(CrackOptions::for_pdsm(&cut, h).tip_over_h, 2.0);
+    /// ```
+    pub fn for_pdsm(pdsm: &Pdsm, h: f64) -> Self {
+        let tip_over_h = match pdsm.action {
+            PdsmAction::Cut => 2.0,
+            PdsmAction::Delete | PdsmAction::Flag => pdsm.radius / h + 1.0,
+        };
+        Self {
+            tip_over_h,
+            ..Self::default()
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::{H_OVER_DX, RockSim, paper_rock, paper_strength, platen_sim};
 use crate::coupling::{Coupling, DefaultCoupling};
+use crate::cracks::CrackOptions;
 use crate::damage::CrackBand;
 use crate::error::Result;
 use crate::failure::MohrCoulomb;
@@ -142,16 +143,28 @@ impl Compression {
         self.height / self.rock.p_wave_speed()
     }
 
-    /// The particles, after PDSM (deleting the particles within r_d = radius·h of each fissure),
-    /// in Morton order ([`Specimen::sort_spatially`]).
+    /// PDSM as this test seeds its fissures: deleting the particles within
+    /// r_d = `pdsm_radius_over_h` · h of each.
+    pub fn pdsm(&self) -> Pdsm {
+        Pdsm::new(self.pdsm_radius_over_h * H_OVER_DX * self.dx)
+    }
+
+    /// The crack analytics' settings for this test's flaws: a flaw tip's zone reaching h past
+    /// the surface of the slot PDSM leaves ([`CrackOptions::for_pdsm`]; the default options at
+    /// the paper's r_d = h).
+    pub fn crack_options(&self) -> CrackOptions {
+        CrackOptions::for_pdsm(&self.pdsm(), H_OVER_DX * self.dx)
+    }
+
+    /// The particles, after PDSM ([`Self::pdsm`]), in Morton order
+    /// ([`Specimen::sort_spatially`]).
     pub fn specimen(&self) -> Result<(Specimen, PdsmReport)> {
         let mut s =
             Specimen::rectangle(Vector::ZERO, Vector::new(self.width, self.height), self.dx)?;
         let report = if self.fissures.is_empty() {
             PdsmReport::default()
         } else {
-            let r = self.pdsm_radius_over_h * H_OVER_DX * self.dx;
-            s.seed_fissures(&self.fissures, &Pdsm::new(r))?
+            s.seed_fissures(&self.fissures, &self.pdsm())?
         };
         s.sort_spatially();
         Ok((s, report))

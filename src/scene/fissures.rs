@@ -3,16 +3,17 @@
 use super::Scene;
 use super::checks::{Check, bad, finite, point, positive, required, unused};
 use super::spec::{FissureSetSpec, FissureSpec, PdsmActionKind};
+use crate::cracks::CrackOptions;
 use crate::fissure::{Fissure, Pdsm, PdsmAction};
 use crate::math::Vector;
 use crate::specimen::Specimen;
 
-/// What PDSM seeded: the fissures, the particles it marked, and the radius of a flaw tip's zone
-/// for the crack analytics over h.
+/// What PDSM seeded: the fissures, the particles it marked, and the crack analytics' settings
+/// for the flaws it left ([`CrackOptions::for_pdsm`]).
 pub(super) struct Seeded {
     pub fissures: Vec<Fissure>,
     pub marked: usize,
-    pub tip_over_h: f64,
+    pub crack_options: CrackOptions,
 }
 
 /// PDSM's search radius r_d \[m\]: `[pdsm] radius_m`, or `radius_over_h · h` (default h).
@@ -31,9 +32,10 @@ fn search_radius(p: &super::spec::PdsmSpec, h: f64) -> Check<f64> {
 /// Every fissure of the scene (explicit, then generated), seeded into `specimen` by PDSM with
 /// radius r_d ([`search_radius`]).
 ///
-/// A flaw tip's zone for the crack analytics reaches h past the flaw's surface: radius
-/// r_d + h when PDSM deletes or flags the flaw's particles (the surface lies r_d from the
-/// segment), 2h when it cuts bonds (no aperture); with the default r_d = h both are 2h.
+/// A flaw tip's zone for the crack analytics reaches h past the flaw's surface
+/// ([`CrackOptions::for_pdsm`]): radius r_d + h when PDSM deletes or flags the flaw's particles
+/// (the surface lies r_d from the segment), 2h when it cuts bonds (no aperture); with the
+/// default r_d = h both are 2h.
 pub(super) fn seed(scene: &Scene, specimen: &mut Specimen, failure: bool, h: f64) -> Check<Seeded> {
     let dx = specimen.dx();
     let mut fissures = Vec::new();
@@ -52,24 +54,22 @@ pub(super) fn seed(scene: &Scene, specimen: &mut Specimen, failure: bool, h: f64
             "flag and cut need a failure criterion (failure.criterion = \"mohr_coulomb\"); without one they would have no effect",
         );
     }
-    let tip_over_h = match p.action {
-        PdsmActionKind::Cut => 2.0,
-        PdsmActionKind::Delete | PdsmActionKind::Flag => r / h + 1.0,
-    };
-    if fissures.is_empty() {
-        return Ok(Seeded {
-            fissures,
-            marked: 0,
-            tip_over_h,
-        });
-    }
     let action = match p.action {
         PdsmActionKind::Delete => PdsmAction::Delete,
         PdsmActionKind::Flag => PdsmAction::Flag,
         PdsmActionKind::Cut => PdsmAction::Cut,
     };
+    let pdsm = Pdsm::new(r).with_action(action);
+    let crack_options = CrackOptions::for_pdsm(&pdsm, h);
+    if fissures.is_empty() {
+        return Ok(Seeded {
+            fissures,
+            marked: 0,
+            crack_options,
+        });
+    }
     let report = specimen
-        .seed_fissures(&fissures, &Pdsm::new(r).with_action(action))
+        .seed_fissures(&fissures, &pdsm)
         .map_err(|e| match e {
             crate::Error::FissureOutsideSpecimen { fissure } => {
                 let field = fissure_field(scene, fissure);
@@ -87,7 +87,7 @@ pub(super) fn seed(scene: &Scene, specimen: &mut Specimen, failure: bool, h: f64
     Ok(Seeded {
         fissures,
         marked: report.marked,
-        tip_over_h,
+        crack_options,
     })
 }
 

@@ -87,7 +87,8 @@ pub struct Built {
     /// Every fissure (explicit, then generated).
     pub fissures: Vec<Fissure>,
     /// The crack analytics' settings: a flaw tip's zone reaches h past the flaw's surface
-    /// (`tip_over_h` = r_d/h + 1 for a deleted or flagged flaw, 2 for a cut one).
+    /// ([`CrackOptions::for_pdsm`](crate::cracks::CrackOptions::for_pdsm): `tip_over_h` =
+    /// r_d/h + 1 for a deleted or flagged flaw, 2 for a cut one).
     pub crack_options: crate::cracks::CrackOptions,
     /// Elastic constants.
     pub rock: Elastic,
@@ -156,7 +157,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
     let super::fissures::Seeded {
         fissures,
         marked: pdsm_marked,
-        tip_over_h,
+        crack_options,
     } = super::fissures::seed(scene, &mut specimen, strength.is_some(), h_over_dx * dx)?;
     if specimen.is_empty() {
         return bad("specimen", "holds no particles after PDSM");
@@ -246,10 +247,7 @@ pub(super) fn build(scene: &Scene, memory: f64) -> Check<Built> {
         specimen,
         pdsm_marked,
         fissures,
-        crack_options: crate::cracks::CrackOptions {
-            tip_over_h,
-            ..Default::default()
-        },
+        crack_options,
         rock,
         eos,
         strength,

@@ -12,7 +12,7 @@
 //! [`Builder::nonlocal_radius`]: super::Builder::nonlocal_radius
 
 use super::Simulation;
-use super::builder::near_fissures;
+use super::builder::NearFissures;
 use super::passes::{AverageSource, WeightedSum};
 use crate::coupling::Coupling;
 use crate::effects::Effect;
@@ -136,15 +136,11 @@ impl WideAverage {
         let mut list = NeighbourList::default();
         CellList::default().build(x, radius, &mut list);
         let h = radius / K::SUPPORT;
-        let (near_offsets, near_ids) = near_fissures(x, fissures, radius);
-        let near = |i: usize| match near_offsets.get(i..i + 2) {
-            Some(&[a, b]) => &near_ids[a as usize..b as usize],
-            _ => &[],
-        };
+        let near = NearFissures::new(x, fissures, radius);
         let rows: Vec<Vec<(u32, f64)>> = (0..x.len())
             .into_par_iter()
             .map(|i| {
-                let cuts = near(i);
+                let cuts = near.row(i);
                 list.row(i)
                     .iter()
                     .filter(|&&j| {

@@ -460,7 +460,7 @@ where
             Some(c) => crate::confinement::Chains::new(c, &sp.position, dx)?,
             None => crate::confinement::Chains::default(),
         };
-        let (cut_offsets, cut_ids) = near_fissures(&sp.position, &sp.cuts, 2.5 * h);
+        let cuts_near = NearFissures::new(&sp.position, &sp.cuts, 2.5 * h);
         let (st, fr, de, ra) = arrays::<F, X>(
             sp.position,
             sp.velocity,
@@ -537,8 +537,7 @@ where
             x_build: Vec::new(),
             rebuilds: 0,
             cuts: sp.cuts,
-            cut_offsets,
-            cut_ids,
+            cuts_near,
             clump,
             n0: Vec::new(),
             confinement,
@@ -810,28 +809,43 @@ fn initial_state<E: EquationOfState, F>(
     Ok((density, stress))
 }
 
-/// Per particle, the fissures within `radius` of its position (CSR offsets, ids); empty when there
-/// are no fissures.
-pub(super) fn near_fissures(
-    x: &[Vector],
-    fissures: &[Fissure],
-    radius: f64,
-) -> (Vec<u32>, Vec<u32>) {
-    if fissures.is_empty() {
-        return (Vec::new(), Vec::new());
+/// Per particle, the fissures within a radius of its position (CSR: offsets, fissure ids). It
+/// holds nothing when there are no fissures, so a specimen without them pays no offsets; every
+/// reader goes through [`Self::row`].
+#[derive(Clone, Debug, Default)]
+pub(super) struct NearFissures {
+    offsets: Vec<u32>,
+    ids: Vec<u32>,
+}
+
+impl NearFissures {
+    /// The fissures within `radius` \[m\] of each of the positions `x`.
+    pub(super) fn new(x: &[Vector], fissures: &[Fissure], radius: f64) -> Self {
+        if fissures.is_empty() {
+            return Self::default();
+        }
+        let mut offsets = Vec::with_capacity(x.len() + 1);
+        let mut ids = Vec::new();
+        offsets.push(0);
+        for &p in x {
+            ids.extend(
+                fissures
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, f)| f.distance(p) < radius)
+                    .map(|(k, _)| k as u32),
+            );
+            offsets.push(ids.len() as u32);
+        }
+        Self { offsets, ids }
     }
-    let mut offsets = Vec::with_capacity(x.len() + 1);
-    let mut ids = Vec::new();
-    offsets.push(0);
-    for &p in x {
-        ids.extend(
-            fissures
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| f.distance(p) < radius)
-                .map(|(k, _)| k as u32),
-        );
-        offsets.push(ids.len() as u32);
+
+    /// The fissures near particle i (indices into the fissures; empty without any).
+    #[inline]
+    pub(super) fn row(&self, i: usize) -> &[u32] {
+        if self.ids.is_empty() {
+            return &[];
+        }
+        &self.ids[self.offsets[i] as usize..self.offsets[i + 1] as usize]
     }
-    (offsets, ids)
 }

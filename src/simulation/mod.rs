@@ -185,10 +185,9 @@ pub struct Simulation<
     skin: f64,
     x_build: Vec<Vector>,
     rebuilds: u64,
-    /// Zero-thickness fissures, and per particle the ones within 2.5 h (CSR; empty without cuts).
+    /// Zero-thickness fissures, and per particle the ones within 2.5 h (empty without cuts).
     cuts: Vec<Fissure>,
-    cut_offsets: Vec<u32>,
-    cut_ids: Vec<u32>,
+    cuts_near: builder::NearFissures,
     /// Clumping limit \[m\] (monitor off when `None`).
     clump: Option<f64>,
     /// Neighbours within the support of each particle at build time.

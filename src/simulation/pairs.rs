@@ -91,7 +91,7 @@ where
     #[inline]
     pub(super) fn row_masks(&self, i: usize) -> bool {
         (C::MASKS && self.fracture_on())
-            || (!self.cut_ids.is_empty() && self.cut_offsets[i] != self.cut_offsets[i + 1])
+            || !self.cuts_near(i).is_empty()
             || (self.shield.on && self.shield.row[i])
     }
 
@@ -132,10 +132,7 @@ where
     /// row that tests many bonds ([`Self::crosses_any`]).
     #[inline]
     pub(super) fn cuts_near(&self, i: usize) -> &[u32] {
-        if self.cut_ids.is_empty() {
-            return &[];
-        }
-        &self.cut_ids[self.cut_offsets[i] as usize..self.cut_offsets[i + 1] as usize]
+        self.cuts_near.row(i)
     }
 
     /// Does the bond i–j cross one of the fissures `ids` ([`Self::cuts_near`] of i)?

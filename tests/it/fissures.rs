@@ -263,6 +263,32 @@ fn tiny_pdsm_radius_does_not_overflow_the_grid() {
     assert!(s.seed_fissures(&[f], &Pdsm::new(1e-300)).is_err());
 }
 
+/// The library's specimen builder pairs its flaws with the tip zone a scene gives the same
+/// flaws (`Compression::crack_options`, `CrackOptions::for_pdsm`): the default options at the
+/// paper's r_d = h, and r_d/h + 1 for a wider slot, as the scene with the same radius.
+#[test]
+fn a_compression_test_s_tip_zone_follows_its_pdsm_radius() {
+    use iksph::{cracks::CrackOptions, paper::Compression, scene::Scene};
+    let dx = 1.25e-3;
+    let mut test = Compression::single_flaw(dx);
+    assert_eq!(test.crack_options(), CrackOptions::default());
+    test.pdsm_radius_over_h = 2.4;
+    let lib = test.crack_options();
+    assert!((lib.tip_over_h - 3.4).abs() < 1e-12, "{lib:?}");
+    let mut s = Scene::example("single_flaw").unwrap();
+    s.specimen.dx_m = dx;
+    s.pdsm.radius_over_h = Some(2.4);
+    let scene = s.build().unwrap().crack_options;
+    assert!((scene.tip_over_h - lib.tip_over_h).abs() < 1e-12);
+    assert_eq!(
+        CrackOptions {
+            tip_over_h: lib.tip_over_h,
+            ..scene
+        },
+        lib
+    );
+}
+
 /// `[pdsm] radius_m` fixes PDSM's radius in metres whatever Δx: specimen (1)'s scene with
 /// `radius_m = 3 mm` removes the same particles as `radius_over_h = r/h` at Δx 2.5 and 1.25 mm
 /// (2h and 4h there), and the crack analytics' tip zone then reaches h past the flaw's surface

@@ -58,10 +58,15 @@ fn intact_ucs_within_ten_percent_first_failure_in_shear() {
     assert!(rec.max_kinetic_ratio_to_peak() < 0.05);
 }
 
-/// The crack analytics of a finished run.
-fn cracks_of(sim: &dyn iksph::SimulationView, fissures: &[Fissure], rec: &Record) -> CrackReport {
+/// The crack analytics of a finished run, with `opts`.
+fn cracks_of(
+    sim: &dyn iksph::SimulationView,
+    fissures: &[Fissure],
+    rec: &Record,
+    opts: &CrackOptions,
+) -> CrackReport {
     let map = FailureMap::of(sim).unwrap();
-    analyse(&map, fissures, rec, &CrackOptions::default(), true)
+    analyse(&map, fissures, rec, opts, true)
 }
 
 #[test]
@@ -77,7 +82,7 @@ fn brazilian_disc_splits_along_the_loaded_diameter() {
     let rec = test.run(&mut sim, &until_half, &mut |_| {}).unwrap();
     // The analytics find the main crack (the longest) along the loaded diameter, through the
     // centre.
-    let report = cracks_of(&sim, &[], &rec);
+    let report = cracks_of(&sim, &[], &rec, &CrackOptions::default());
     let main = report
         .cracks
         .iter()
@@ -143,7 +148,7 @@ fn run_flawed_with(
     let (mut sim, _) = test.build().unwrap();
     let rec = test.run(&mut sim, opts, &mut |_| {}).unwrap();
     let f = failed(sim.failure_modes().unwrap(), sim.initial_positions());
-    let report = cracks_of(&sim, &test.fissures, &rec);
+    let report = cracks_of(&sim, &test.fissures, &rec, &test.crack_options());
     (rec, f, report)
 }
 
