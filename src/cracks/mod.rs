@@ -365,6 +365,24 @@ pub struct Growth {
     pub length_m: f64,
 }
 
+/// The first crack of a run to reach one flaw length ([`CrackReport::first_at_flaw_length`]).
+#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+pub struct FlawLengthReached {
+    /// The crack (its id at the end).
+    pub crack: usize,
+    /// The length reached: the shortest fissure's \[m\].
+    pub flaw_length_m: f64,
+    /// The first sample at which the crack's particles failed by then measure at least that
+    /// (its [`Growth`] point).
+    pub step: u64,
+    /// That sample's time \[s\].
+    pub time: f64,
+    /// The curve's y then (stress or load).
+    pub load: f64,
+    /// `load` over the peak's; `None` when the peak is not positive.
+    pub load_ratio: Option<f64>,
+}
+
 /// Everything [`analyse`] measures.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct CrackReport {
@@ -381,6 +399,13 @@ pub struct CrackReport {
     /// Each crack's growth: one point per sample at which it gained particles, by crack id
     /// then time.
     pub growth: Vec<Growth>,
+    /// The first crack, of any, to reach the shortest fissure's length, read off [`Self::growth`]
+    /// whether or not the crack is attached to a tip (a wing whose particles next to the tip
+    /// are not yet fully failed, as under a crack band, has no [`Tip::load_at_flaw_length`]);
+    /// before or after the peak. `None` without fissures or when no crack reached it. On
+    /// specimen (1) it is the load at which the wings run, which spreads by less than half as
+    /// much as the peak across packing seeds (docs/fracture.md, "Why the seeds split").
+    pub first_at_flaw_length: Option<FlawLengthReached>,
 }
 
 /// The failed particles of a map and their graphs.
@@ -587,6 +612,22 @@ pub fn analyse(
     }
     growth.sort_by(|a, b| a.crack.cmp(&b.crack).then(a.step.cmp(&b.step)));
     let peak = record.peak_sample();
+    let flaw = fissures
+        .iter()
+        .map(Fissure::length)
+        .fold(f64::INFINITY, f64::min);
+    let first_at_flaw_length = growth
+        .iter()
+        .filter(|g| g.length_m >= flaw)
+        .min_by(|a, b| a.time.total_cmp(&b.time).then(a.crack.cmp(&b.crack)))
+        .map(|g| FlawLengthReached {
+            crack: g.crack,
+            flaw_length_m: flaw,
+            step: g.step,
+            time: g.time,
+            load: g.load,
+            load_ratio: (peak.stress > 0.0).then(|| g.load / peak.stress),
+        });
     let tips = tips(&f, fissures, &owner, &id, samples, peak, opts.tip_over_h);
     let coalescence = coalescence(&f, &owner, &id, samples);
     CrackReport {
@@ -596,6 +637,7 @@ pub fn analyse(
         coalescence,
         thresholds: curve_thresholds.then(|| thresholds(samples, record.peak)),
         growth,
+        first_at_flaw_length,
     }
 }
 

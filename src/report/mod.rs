@@ -441,6 +441,10 @@ pub fn write_summary(dir: &Path, report: &Report<'_>, extra: Extra) -> std::io::
             ("cracks", serde_json::to_value(&c.cracks)),
             ("tips", serde_json::to_value(&c.tips)),
             ("coalescence", serde_json::to_value(&c.coalescence)),
+            (
+                "first_at_flaw_length",
+                serde_json::to_value(c.first_at_flaw_length),
+            ),
             ("thresholds", serde_json::to_value(c.thresholds)),
             ("stage_energies", serde_json::to_value(stage_energies(c))),
         ] {

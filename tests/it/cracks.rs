@@ -417,3 +417,67 @@ fn a_tip_zone_reaches_past_a_wide_slot() {
     assert!(tip.far_direction_deg.expect("a far direction").abs() < 2.0);
     assert_eq!(wide.tips[0].crack, None);
 }
+
+/// The first crack to reach a flaw length is read off its growth, attached to a tip or not: a
+/// one-particle-wide wing 5 mm beside a 14.1 mm flaw's upper tip (outside the tip's zone of 2h,
+/// so the tip has no crack), failing upwards at 10 particles per unit time from t = 1, reaches
+/// 15 particles, 15 mm ≥ 14.1, at t = 2.4 and so is first seen at the sample t = 2.5 (load
+/// 2.5 MPa, half the peak's 5 MPa at t = 5). Without fissures, or with a flaw longer than any
+/// crack, there is none.
+#[test]
+fn the_first_crack_at_a_flaw_length_needs_no_tip() {
+    let flaw = Fissure::new(Vector::new(0.040, 0.040), Vector::new(0.050, 0.050)).unwrap();
+    let (x, _, _) = lattice(|_| false);
+    let on_wing = |p: Vector| (p.x - 0.055).abs() < 0.25 * DX && (0.0495..0.0905).contains(&p.y);
+    let modes: Vec<FailureMode> = x
+        .iter()
+        .map(|&p| {
+            if on_wing(p) {
+                FailureMode::Tensile
+            } else {
+                FailureMode::Intact
+            }
+        })
+        .collect();
+    let times: Vec<f64> = x
+        .iter()
+        .map(|&p| {
+            if on_wing(p) {
+                1.0 + (p.y - 0.050) / DX * 0.1
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let samples: Vec<(f64, f64)> = (2..=10)
+        .map(|k| (0.5 * k as f64, 0.5e6 * k as f64))
+        .collect();
+    let rec = loaded(&samples, samples.len() - 1);
+    let report = analysed(&x, &modes, &times, &[flaw], &rec);
+    println!("{:?}", report.first_at_flaw_length);
+    assert!(report.tips.iter().all(|t| t.crack.is_none()));
+    let first = report
+        .first_at_flaw_length
+        .expect("the wing passed a flaw length");
+    assert_eq!(first.crack, report.cracks[0].id);
+    assert!((first.flaw_length_m - flaw.length()).abs() < 1e-15);
+    assert_eq!((first.time, first.load), (2.5, 2.5e6));
+    assert_eq!(first.load_ratio, Some(0.5));
+    let g = report
+        .growth
+        .iter()
+        .find(|g| g.time == 2.5)
+        .expect("a growth point at t = 2.5");
+    assert!(g.length_m >= flaw.length(), "{g:?}");
+    let before = report.growth.iter().find(|g| g.time == 2.0).unwrap();
+    assert!(before.length_m < flaw.length(), "{before:?}");
+    assert_eq!(
+        analysed(&x, &modes, &times, &[], &rec).first_at_flaw_length,
+        None
+    );
+    let long = Fissure::new(Vector::new(0.010, 0.010), Vector::new(0.010, 0.060)).unwrap();
+    assert_eq!(
+        analysed(&x, &modes, &times, &[long], &rec).first_at_flaw_length,
+        None
+    );
+}
