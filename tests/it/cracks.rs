@@ -427,27 +427,13 @@ fn a_tip_zone_reaches_past_a_wide_slot() {
 #[test]
 fn the_first_crack_at_a_flaw_length_needs_no_tip() {
     let flaw = Fissure::new(Vector::new(0.040, 0.040), Vector::new(0.050, 0.050)).unwrap();
-    let (x, _, _) = lattice(|_| false);
     let on_wing = |p: Vector| (p.x - 0.055).abs() < 0.25 * DX && (0.0495..0.0905).contains(&p.y);
-    let modes: Vec<FailureMode> = x
-        .iter()
-        .map(|&p| {
-            if on_wing(p) {
-                FailureMode::Tensile
-            } else {
-                FailureMode::Intact
-            }
-        })
-        .collect();
+    let (x, modes, at_one) = lattice(on_wing);
+    // Failing upwards: the lattice's t = 1 (NaN where intact) plus 0.1 per Δx above y = 50 mm.
     let times: Vec<f64> = x
         .iter()
-        .map(|&p| {
-            if on_wing(p) {
-                1.0 + (p.y - 0.050) / DX * 0.1
-            } else {
-                f64::NAN
-            }
-        })
+        .zip(&at_one)
+        .map(|(p, &t)| t + (p.y - 0.050) / DX * 0.1)
         .collect();
     let samples: Vec<(f64, f64)> = (2..=10)
         .map(|k| (0.5 * k as f64, 0.5e6 * k as f64))
